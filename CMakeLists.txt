@@ -1,0 +1,44 @@
+cmake_minimum_required(VERSION 3.25)
+project(plans VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "PLANS: Primary Land Arctic Navigation System daemon")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Debug, Release, RelWithDebInfo or Sanitize" FORCE)
+endif()
+
+include(GNUInstallDirs)
+include(cmake/warnings.cmake)
+include(cmake/sanitize.cmake)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+# Debian ships GeographicLib's find module outside the default search path.
+list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
+find_package(GeographicLib REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(GDAL REQUIRED)
+
+option(PLANS_BUILD_TESTS "Build the test suite" ON)
+option(PLANS_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+# Data the product ships (magnetic models, elevation and geoid grids). The build tree mirrors the
+# install tree: programs in build/ find build/share/plans, installed ones /usr/share/plans.
+set(PLANS_DATA_BUILD_DIR ${PROJECT_BINARY_DIR}/share/plans)
+file(COPY ${PROJECT_SOURCE_DIR}/data/ DESTINATION ${PLANS_DATA_BUILD_DIR})
+set(PLANS_DATA_INSTALL_DIR ${CMAKE_INSTALL_FULL_DATADIR}/plans)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/plans)
+
+add_subdirectory(filter)
+add_subdirectory(geodata)
+add_subdirectory(tools)
+
+if(PLANS_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(PLANS_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

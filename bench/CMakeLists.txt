@@ -1,0 +1,18 @@
+find_package(benchmark REQUIRED)
+# One benchmark program per bench_*.cpp; run them with `cmake --build build --target bench`.
+file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
+set(bench_targets)
+foreach(src IN LISTS sources)
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE plans_geodata benchmark::benchmark benchmark::benchmark_main)
+  plans_warnings(${name})
+  list(APPEND bench_targets ${name})
+endforeach()
+if(bench_targets)
+  add_custom_target(bench DEPENDS ${bench_targets}
+    COMMAND ${CMAKE_COMMAND} -E env PLANS_DATA_DIR=${PLANS_DATA_BUILD_DIR}
+            ${CMAKE_COMMAND} -DBENCHES="${bench_targets}" -DDIR=${CMAKE_CURRENT_BINARY_DIR}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/run_all.cmake
+    USES_TERMINAL)
+endif()

@@ -1,0 +1,46 @@
+// The elevation map the filter reads (report §3.3): terrain height above mean sea level with its 1σ,
+// from one or more grids. Where several tiles cover a point the finest valid one wins; a point that no
+// tile covers (or where every covering tile is missing data) has no map, and the filter then skips
+// the map measurement: no made-up heights.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "filter/grid.hpp"
+
+namespace plans::terrain {
+
+// Map error model, 1σ = base_m + fraction·|height| (the report: 30 m + 10 % of map height).
+struct ErrorModel {
+  double base_m = 30.0;
+  double fraction = 0.10;
+};
+
+struct MapHeight {
+  double height_msl_m = 0;  // terrain height above mean sea level (geoid), m, +up
+  double sigma_m = 0;       // 1σ of that height, m
+  std::string source;       // name of the tile that answered
+};
+
+class ElevationMap {
+ public:
+  struct Tile {
+    std::string name;  // file name or another label, for status and errors
+    Grid grid;         // heights above mean sea level, m
+  };
+
+  explicit ElevationMap(std::vector<Tile> tiles, ErrorModel error_model = {});
+
+  std::optional<MapHeight> height(double lat_deg, double lon_deg) const;
+  bool empty() const { return tiles_.empty(); }
+  const std::vector<Tile>& tiles() const { return tiles_; }  // finest first
+  const ErrorModel& error_model() const { return error_model_; }
+
+ private:
+  std::vector<Tile> tiles_;
+  ErrorModel error_model_;
+};
+
+}  // namespace plans::terrain

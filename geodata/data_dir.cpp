@@ -1,0 +1,1 @@
+#include "geodata/geodata.hpp"

@@ -1,0 +1,28 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Test data that is not shipped with the product (NOAA test values, a second elevation grid).
+set(PLANS_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
+
+# One test program per test source file; every TEST becomes its own ctest entry.
+function(plans_add_tests dir)
+  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/test_*.cpp)
+  foreach(src IN LISTS sources)
+    get_filename_component(name ${src} NAME_WE)
+    set(target ${dir}_${name})
+    add_executable(${target} ${src})
+    target_link_libraries(${target} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main GTest::gmock)
+    target_compile_definitions(${target} PRIVATE
+      PLANS_TEST_DATA_DIR="${PLANS_TEST_DATA_DIR}"
+      PLANS_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+      PLANS_BINARY_DIR="${PROJECT_BINARY_DIR}")
+    plans_warnings(${target})
+    gtest_discover_tests(${target} TEST_PREFIX "${dir}." DISCOVERY_TIMEOUT 60
+                         PROPERTIES ENVIRONMENT "PLANS_DATA_DIR=${PLANS_DATA_BUILD_DIR}")
+  endforeach()
+endfunction()
+
+plans_add_tests(filter LIBS plans_filter)
+plans_add_tests(geodata LIBS plans_geodata)
+add_subdirectory(tools)

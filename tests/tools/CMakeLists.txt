@@ -1,0 +1,1 @@
+# integration tests of the command-line tools
