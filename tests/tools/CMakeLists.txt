@@ -1,1 +1,9 @@
-# integration tests of the command-line tools
+# Integration tests of the command-line tools: they run the built programs as a user would.
+add_executable(tools_test_plansctl test_plansctl.cpp)
+target_link_libraries(tools_test_plansctl PRIVATE nlohmann_json::nlohmann_json GTest::gtest
+                      GTest::gtest_main)
+target_compile_definitions(tools_test_plansctl PRIVATE
+  PLANSCTL="$<TARGET_FILE:plansctl>" PLANS_TEST_DATA_DIR="${PLANS_TEST_DATA_DIR}")
+add_dependencies(tools_test_plansctl plansctl)
+plans_warnings(tools_test_plansctl)
+gtest_discover_tests(tools_test_plansctl TEST_PREFIX "tools." DISCOVERY_TIMEOUT 60)
