@@ -9,10 +9,13 @@ namespace plans {
 
 class Geoid {
  public:
-  // grid: undulation in metres; must be global (wrap in longitude and reach both poles).
-  // Throws std::invalid_argument otherwise.
+  // grid: undulation in metres; must be global (span all longitudes, its extent reach both poles)
+  // and have no missing sample. Throws std::invalid_argument otherwise.
   explicit Geoid(Grid grid);
 
+  // N in metres (bilinear, Grid::sample) at lat in degrees [-90, 90] and lon in degrees (any value,
+  // taken modulo 360). Throws std::domain_error naming the point for a latitude outside [-90, 90] or
+  // a non-finite input (a valid global grid answers everywhere else).
   double undulation_m(double lat_deg, double lon_deg) const;
   double to_ellipsoidal_m(double lat_deg, double lon_deg, double height_msl_m) const {
     return height_msl_m + undulation_m(lat_deg, lon_deg);

@@ -12,10 +12,12 @@
 //    and D does: D - lon is constant at the north pole, D + lon at the south pole.
 #pragma once
 
+#include <cstddef>
 #include <iosfwd>
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace plans::geomag {
@@ -64,6 +66,9 @@ class MagneticModel {
   // the first epoch to the end year of the secular-variation column.
   static MagneticModel from_igrf_table(std::istream& in, std::string_view source_name);
 
+  // epochs_year strictly ascending, one coefficient set per epoch, all sets (and the secular
+  // variation) of the same degree >= 1 with index(degree, degree) + 1 values of g and h,
+  // valid_until_year >= the last epoch. Throws std::invalid_argument otherwise.
   MagneticModel(std::string name, std::vector<double> epochs_year,
                 std::vector<GaussCoefficients> coefficients, GaussCoefficients final_secular_variation,
                 double valid_until_year);
@@ -76,19 +81,37 @@ class MagneticModel {
   // lat_deg in [-90, 90], lon_deg any finite value, height_km in [-10, 1000] (the geocentric
   // synthesis holds well beyond, but a navigation caller passing anything else has a unit bug),
   // decimal_year within [valid_from_year(), valid_until_year()]. Throws OutOfRange otherwise.
+  // Where H = 0 exactly (on a dip pole) the declination and its rate are undefined and given as 0.
   MagneticElements evaluate(double lat_deg, double lon_deg, double height_km,
                             double decimal_year) const;
 
   // The coefficients (g, h) and their rate (nT/yr) in force at decimal_year (no range check).
-  std::pair<GaussCoefficients, GaussCoefficients> coefficients_at(double decimal_year) const;
+  // At an epoch that is not the last, the rate is the slope towards the next epoch; before the
+  // first epoch the first interval is extrapolated.
+  struct CoefficientsAt {
+    GaussCoefficients value;  // nT
+    GaussCoefficients rate;   // nT/yr
+  };
+  CoefficientsAt coefficients_at(double decimal_year) const;
 
  private:
+  // The epoch whose interval holds decimal_year (0 before the first epoch).
+  std::size_t interval_at(double decimal_year) const;
+
   std::string name_;
   int degree_ = 0;
   std::vector<double> epochs_;
   std::vector<GaussCoefficients> coefficients_;
   GaussCoefficients final_sv_;
   double valid_until_ = 0;
+  // Precomputed at construction so that evaluate() neither allocates, takes square roots nor
+  // gathers. rates_[i] is the rate in force from epochs_[i] (the slope to epochs_[i+1], or
+  // final_sv_ for the last epoch). A "term" is one (n, m) in the order evaluate() visits them
+  // (m = 0..degree, n = max(m, 1)..degree): recursion_ holds per term a, b of the Legendre
+  // recursion P_n^m = a·cosθ·P_{n-1}^m - b·P_{n-2}^m; terms_ holds per epoch i and term g, h and
+  // their rates from rates_[i]; sectoral_[m] = sqrt((2m-1)/(2m)) gives P_m^m from P_{m-1}^{m-1}.
+  std::vector<GaussCoefficients> rates_;
+  std::vector<double> recursion_, terms_, sectoral_;
 };
 
 // Decimal year of a calendar date (Gregorian), at 00:00 UTC of that day: year + (day_of_year - 1) /

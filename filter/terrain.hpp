@@ -6,6 +6,7 @@
 
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "filter/grid.hpp"
@@ -13,6 +14,7 @@
 namespace plans::terrain {
 
 // Map error model, 1σ = base_m + fraction·|height| (the report: 30 m + 10 % of map height).
+// base_m > 0 (m), fraction ≥ 0 (dimensionless).
 struct ErrorModel {
   double base_m = 30.0;
   double fraction = 0.10;
@@ -21,7 +23,7 @@ struct ErrorModel {
 struct MapHeight {
   double height_msl_m = 0;  // terrain height above mean sea level (geoid), m, +up
   double sigma_m = 0;       // 1σ of that height, m
-  std::string source;       // name of the tile that answered
+  std::string_view source;  // name of the tile that answered (a view into the map: valid while it lives)
 };
 
 class ElevationMap {
@@ -31,8 +33,13 @@ class ElevationMap {
     Grid grid;         // heights above mean sea level, m
   };
 
+  // Tiles are ranked by Grid::cell_area_deg2 (finest first; equal sizes keep the given order). An
+  // empty list gives an empty map. Throws std::invalid_argument when error_model.base_m is not > 0
+  // or error_model.fraction is negative (or either is not finite).
   explicit ElevationMap(std::vector<Tile> tiles, ErrorModel error_model = {});
 
+  // The first tile (finest first) whose Grid::sample answers; nullopt if none does. lat in degrees
+  // [-90, 90], lon in degrees, any value (taken modulo 360).
   std::optional<MapHeight> height(double lat_deg, double lon_deg) const;
   bool empty() const { return tiles_.empty(); }
   const std::vector<Tile>& tiles() const { return tiles_; }  // finest first

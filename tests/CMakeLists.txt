@@ -24,5 +24,5 @@ function(plans_add_tests dir)
 endfunction()
 
 plans_add_tests(filter LIBS plans_filter)
-plans_add_tests(geodata LIBS plans_geodata)
+plans_add_tests(geodata LIBS plans_geodata GDAL::GDAL)  # the tests write rasters with GDAL
 add_subdirectory(tools)
