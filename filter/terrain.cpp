@@ -31,9 +31,9 @@ ElevationMap::ElevationMap(std::vector<Tile> tiles, ErrorModel error_model)
 }
 
 std::optional<MapHeight> ElevationMap::height(double lat_deg, double lon_deg) const {
-  for (const Tile& tile : tiles_) {
-    if (const auto h = tile.grid.sample(lat_deg, lon_deg)) {
-      return MapHeight{*h, error_model_.base_m + error_model_.fraction * std::abs(*h), tile.name};
+  for (std::size_t i = 0; i < tiles_.size(); ++i) {
+    if (const auto h = tiles_[i].grid.sample(lat_deg, lon_deg)) {
+      return MapHeight{*h, error_model_.base_m + error_model_.fraction * std::abs(*h), i};
     }
   }
   return std::nullopt;

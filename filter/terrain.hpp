@@ -5,8 +5,8 @@
 #pragma once
 
 #include <optional>
+#include <cstddef>
 #include <string>
-#include <string_view>
 #include <vector>
 
 #include "filter/grid.hpp"
@@ -23,7 +23,7 @@ struct ErrorModel {
 struct MapHeight {
   double height_msl_m = 0;  // terrain height above mean sea level (geoid), m, +up
   double sigma_m = 0;       // 1σ of that height, m
-  std::string_view source;  // name of the tile that answered (a view into the map: valid while it lives)
+  std::size_t tile = 0;     // index in tiles() of the tile that answered (see tile_name)
 };
 
 class ElevationMap {
@@ -44,6 +44,8 @@ class ElevationMap {
   bool empty() const { return tiles_.empty(); }
   const std::vector<Tile>& tiles() const { return tiles_; }  // finest first
   const ErrorModel& error_model() const { return error_model_; }
+  // The name of the tile that gave h (h must come from this map).
+  const std::string& tile_name(const MapHeight& h) const { return tiles_.at(h.tile).name; }
 
  private:
   std::vector<Tile> tiles_;

@@ -37,29 +37,32 @@ TEST(ElevationMap, TilesAreSortedFinestFirst) {
 }
 
 TEST(ElevationMap, FinerTileWinsWhereBothCover) {
-  const auto h = two_tiles().height(60.25, 10.75);
+  const ElevationMap map = two_tiles();
+  const auto h = map.height(60.25, 10.75);
   ASSERT_TRUE(h);
   EXPECT_DOUBLE_EQ(h->height_msl_m, 500.0);
-  EXPECT_EQ(h->source, "fine");
+  EXPECT_EQ(map.tile_name(*h), "fine");
   // Whatever order the caller gives.
   const ElevationMap reversed({{"fine", fine_grid()}, {"coarse", coarse_grid()}});
-  EXPECT_EQ(reversed.height(60.25, 10.75)->source, "fine");
+  EXPECT_EQ(reversed.tile_name(*reversed.height(60.25, 10.75)), "fine");
 }
 
 TEST(ElevationMap, PointOnlyInTheCoarseTileFallsBackToIt) {
-  const auto h = two_tiles().height(55.0, 25.0);
+  const ElevationMap map = two_tiles();
+  const auto h = map.height(55.0, 25.0);
   ASSERT_TRUE(h);
   EXPECT_DOUBLE_EQ(h->height_msl_m, 1000.0);
-  EXPECT_EQ(h->source, "coarse");
+  EXPECT_EQ(map.tile_name(*h), "coarse");
 }
 
 TEST(ElevationMap, HoleInTheFineTileFallsBackToTheCoarse) {
-  const auto h = two_tiles().height(60.75, 10.25);
+  const ElevationMap map = two_tiles();
+  const auto h = map.height(60.75, 10.25);
   ASSERT_TRUE(h);
   EXPECT_DOUBLE_EQ(h->height_msl_m, 1000.0);
-  EXPECT_EQ(h->source, "coarse");
+  EXPECT_EQ(map.tile_name(*h), "coarse");
   // Interpolating towards the hole also counts as missing in the fine tile.
-  EXPECT_EQ(two_tiles().height(60.5, 10.5)->source, "coarse");
+  EXPECT_EQ(map.tile_name(*map.height(60.5, 10.5)), "coarse");
 }
 
 TEST(ElevationMap, OutsideEveryTileIsNullopt) {
@@ -86,8 +89,9 @@ TEST(ElevationMap, EmptyMapAnswersNothing) {
 TEST(ElevationMap, EquallyFineTilesKeepTheGivenOrder) {
   const Grid a({0.0, 70.0, 10.0, 10.0, 3, 2}, std::vector<float>(6, 1.0f));
   const Grid b({0.0, 70.0, 10.0, 10.0, 3, 2}, std::vector<float>(6, 2.0f));
-  EXPECT_EQ(ElevationMap({{"a", a}, {"b", b}}).height(60.0, 15.0)->source, "a");
-  EXPECT_EQ(ElevationMap({{"b", b}, {"a", a}}).height(60.0, 15.0)->source, "b");
+  const ElevationMap ab({{"a", a}, {"b", b}}), ba({{"b", b}, {"a", a}});
+  EXPECT_EQ(ab.tile_name(*ab.height(60.0, 15.0)), "a");
+  EXPECT_EQ(ba.tile_name(*ba.height(60.0, 15.0)), "b");
 }
 
 TEST(ElevationMap, SigmaIsThirtyMetresPlusTenPercent) {

@@ -96,29 +96,29 @@ TEST(ElevationMapFromFiles, FinestTileWinsOverEtopo5AndEachOther) {
 
   const auto ottawa = map.height(45.4, -75.7);  // SRTM and GeoTIFF and ETOPO5 cover it
   ASSERT_TRUE(ottawa);
-  EXPECT_EQ(ottawa->source, srtm.string());
+  EXPECT_EQ(map.tile_name(*ottawa), srtm.string());
   EXPECT_NEAR(ottawa->height_msl_m, 640.0, 1e-6);
   EXPECT_NEAR(ottawa->sigma_m, 30.0 + 64.0, 1e-6);
 
   const auto west = map.height(46.5, -76.5);  // GeoTIFF only (and ETOPO5)
   ASSERT_TRUE(west);
-  EXPECT_EQ(west->source, tiff.string());
+  EXPECT_EQ(map.tile_name(*west), tiff.string());
   EXPECT_NEAR(west->height_msl_m, 111.0, 1e-9);
 
   const auto resolute = map.height(74.7123, -94.3456);
   ASSERT_TRUE(resolute);
-  EXPECT_EQ(resolute->source, dted.string());
+  EXPECT_EQ(map.tile_name(*resolute), dted.string());
   EXPECT_NEAR(resolute->height_msl_m, test_files::dted_linear(74.7123, -94.3456), 1e-4);
 
   const auto greenland = map.height(71.875, -39.875);
   ASSERT_TRUE(greenland);
-  EXPECT_EQ(greenland->source, kEtopo15.string());
+  EXPECT_EQ(map.tile_name(*greenland), kEtopo15.string());
   EXPECT_NEAR(greenland->height_msl_m, 2956.0, 1e-9);
 
   // The SRTM void at 45.5N 75.5W falls back to the next finest tile, the GeoTIFF.
   const auto hole = map.height(45.5, -75.5);
   ASSERT_TRUE(hole);
-  EXPECT_EQ(hole->source, tiff.string());
+  EXPECT_EQ(map.tile_name(*hole), tiff.string());
   EXPECT_NEAR(hole->height_msl_m, 111.0, 1e-9);
 }
 
@@ -132,10 +132,10 @@ TEST(ElevationMapFromFiles, SrtmVoidFallsBackToEtopo5) {
   const auto etopo_only = load_elevation_map({kEtopo15});
   const auto hole = map.height(45.5, -75.5);
   ASSERT_TRUE(hole);
-  EXPECT_EQ(hole->source, kEtopo15.string());
+  EXPECT_EQ(map.tile_name(*hole), kEtopo15.string());
   EXPECT_DOUBLE_EQ(hole->height_msl_m, etopo_only.height(45.5, -75.5)->height_msl_m);
   // Between the two nodes west of the void, SRTM answers again.
-  EXPECT_EQ(map.height(45.5, -75.5 - 1.5 / 1200)->source, srtm.string());
+  EXPECT_EQ(map.tile_name(*map.height(45.5, -75.5 - 1.5 / 1200)), srtm.string());
 }
 
 TEST(ElevationMapFromFiles, NoFilesGiveAnEmptyMap) {

@@ -1,9 +1,10 @@
 // plansctl geomag: the magnetic field at a point and date.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <iomanip>
 #include <ostream>
-#include <regex>
+#include <string_view>
 
 #include <nlohmann/json.hpp>
 
@@ -38,14 +39,22 @@ double today_decimal_year() {
   return geomag::decimal_year(int(ymd.year()), int(unsigned(ymd.month())), int(unsigned(ymd.day())));
 }
 
+bool all_digits(std::string_view s) {
+  return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
+
+// "YYYY" or "YYYY.Y..." (a decimal year) or "YYYY-MM-DD".
 double parse_date(const std::string& text) {
-  static const std::regex decimal(R"(^\d{4}(\.\d+)?$)");
-  static const std::regex calendar(R"(^(\d{4})-(\d{2})-(\d{2})$)");
-  std::smatch m;
-  if (std::regex_match(text, decimal)) return *parse_number(text);
-  if (std::regex_match(text, m, calendar)) {
+  const std::string_view t = text;
+  const bool decimal = t.size() >= 4 && all_digits(t.substr(0, 4)) &&
+                       (t.size() == 4 || (t[4] == '.' && all_digits(t.substr(5))));
+  if (decimal) return *parse_number(text);
+  const bool calendar = t.size() == 10 && all_digits(t.substr(0, 4)) && t[4] == '-' &&
+                        all_digits(t.substr(5, 2)) && t[7] == '-' && all_digits(t.substr(8, 2));
+  if (calendar) {
     try {
-      return geomag::decimal_year(std::stoi(m[1]), std::stoi(m[2]), std::stoi(m[3]));
+      return geomag::decimal_year(std::stoi(text.substr(0, 4)), std::stoi(text.substr(5, 2)),
+                                  std::stoi(text.substr(8, 2)));
     } catch (const std::invalid_argument&) {
       throw UsageError("--date: '" + text + "' is not a calendar date");
     }
