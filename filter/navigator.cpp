@@ -1,0 +1,285 @@
+#include "filter/navigator.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace plans::nav {
+namespace {
+
+double wrap_two_pi(double a) {
+  const double w = std::fmod(a, 2.0 * geodesy::pi);
+  return w < 0 ? w + 2.0 * geodesy::pi : w;
+}
+
+StateMatrix initial_covariance(const NavigatorConfig& c) {
+  StateVector sd;
+  sd << std::sqrt(c.process.map_height.variance), std::sqrt(c.process.baro_height.variance),
+      std::sqrt(c.process.mag_heading.variance), c.initial_drift_sigma_rad_per_s,
+      c.initial_heading_sigma_rad, c.initial_scale_sigma, c.initial_position_sigma_m,
+      c.initial_position_sigma_m;
+  return sd.cwiseAbs2().asDiagonal();
+}
+
+GyroMode filter_mode(GyroMode unit) {
+  return unit == GyroMode::directional ? GyroMode::directional : GyroMode::gyrocompass;
+}
+
+}  // namespace
+
+std::string_view name(Fusion f) {
+  switch (f) {
+    case Fusion::map_baro: return "map_baro";
+    case Fusion::map_gnss_height: return "map_gnss_height";
+    case Fusion::magnetic: return "magnetic";
+    case Fusion::drift: return "drift";
+    case Fusion::transit: return "transit";
+    case Fusion::gnss_position: return "gnss_position";
+    case Fusion::gnss_velocity: return "gnss_velocity";
+  }
+  return "?";
+}
+
+Navigator::Navigator(const NavigatorConfig& config, const geodesy::Position& start,
+                     double start_time_s, const geomag::MagneticModel* model,
+                     const terrain::ElevationMap* map)
+    : config_(config),
+      model_(model),
+      map_(map),
+      dr_(config.dr, start),
+      ekf_(filter_mode(config.initial_mode), StateVector::Zero(), initial_covariance(config)),
+      prefilter_(config.magnetic_prefilter_samples),
+      now_s_(start_time_s),
+      unit_mode_(config.initial_mode),
+      height_msl_m_(start.height_m),
+      last_map_baro_s_(start_time_s - config.map_baro_interval_s),
+      last_dg_reset_s_(start_time_s) {
+  status_.mode = ekf_.mode();
+  update_mode();
+}
+
+double Navigator::local_north_m(double lat_rad) const {
+  return config_.dr.ellipsoid.meridional_radius_m(lat_rad) + dr_.position().height_m;
+}
+double Navigator::local_east_m(double lat_rad) const {
+  return (config_.dr.ellipsoid.prime_vertical_radius_m(lat_rad) + dr_.position().height_m) *
+         std::cos(lat_rad);
+}
+
+ProcessModel Navigator::process_model() const {
+  ProcessModel p = config_.process;
+  // The gyrocompass error grows as 1/cos(lat) (report §3.1); capped where the fallback takes over.
+  const double c = std::max(std::cos(dr_.position().lat_rad), 0.05);
+  const double sigma5 = config_.gyrocompass_error_rad / c;
+  p.gyro_heading.variance = sigma5 * sigma5;
+  return p;
+}
+
+void Navigator::update_mode() {
+  GyroMode want = filter_mode(unit_mode_);
+  status_.dg_fallback = false;
+  if (std::abs(dr_.position().lat_rad) > config_.dg_fallback_latitude_deg * geodesy::deg &&
+      want == GyroMode::gyrocompass) {
+    want = GyroMode::directional;
+    status_.dg_fallback = true;
+  }
+  if (want != ekf_.mode()) {
+    ekf_.set_mode(want, config_.initial_drift_sigma_rad_per_s * config_.initial_drift_sigma_rad_per_s);
+    if (want == GyroMode::directional) last_dg_reset_s_ = now_s_;
+  }
+  status_.mode = unit_mode_ == GyroMode::settling ? GyroMode::settling : ekf_.mode();
+}
+
+void Navigator::on_gyro(double t_s, double heading_rad, GyroMode unit_mode, bool fault) {
+  (void)t_s;
+  gyro_valid_ = !fault && unit_mode != GyroMode::off;
+  if (gyro_valid_) gyro_heading_rad_ = heading_rad;
+  unit_mode_ = unit_mode;
+  update_mode();
+}
+
+DrStepResult Navigator::on_odometer(double t_s, const OdometerReading& reading,
+                                    std::optional<double> pitch_rad) {
+  const DrStepResult r = dr_.on_odometer(reading, gyro_heading_rad_, pitch_rad);
+  const double dt = t_s - now_s_;
+  if (dt <= 0.0) return r;
+  now_s_ = t_s;
+  // PHI's S·dt is the distance the DR solution moved over the prediction interval.
+  const double distance = r.outcome == DrOutcome::integrated ? r.distance_m : 0.0;
+  speed_mps_ = r.outcome == DrOutcome::integrated ? r.speed_mps : 0.0;
+  ekf_.predict(dt, {distance / dt, r.heading_rad}, process_model());
+  update_mode();
+
+  if (ekf_.mode() == GyroMode::directional && t_s - last_dg_reset_s_ >= config_.dg_reset_interval_s) {
+    dg_reset();
+  }
+  // z4: stationary in DG mode, successive gyro headings measure the drift.
+  const bool still = r.outcome == DrOutcome::integrated && r.distance_m == 0.0;
+  if (ekf_.mode() == GyroMode::directional && still && gyro_valid_) {
+    if (!stationary_since_s_) {
+      stationary_since_s_ = t_s;
+      stationary_gyro_rad_ = gyro_heading_rad_;
+    } else if (t_s - *stationary_since_s_ >= config_.drift_interval_s) {
+      apply(Fusion::drift, {stationary_drift(stationary_gyro_rad_, gyro_heading_rad_,
+                                            t_s - *stationary_since_s_,
+                                            config_.drift_rate_sigma_rad_per_s)});
+      stationary_since_s_ = t_s;
+      stationary_gyro_rad_ = gyro_heading_rad_;
+    }
+  } else {
+    stationary_since_s_.reset();
+  }
+  return r;
+}
+
+void Navigator::on_magnetic_heading(double t_s, double magnetic_heading_rad) {
+  (void)t_s;
+  if (model_ == nullptr || !gyro_valid_ || unit_mode_ == GyroMode::settling) return;
+  const auto& p = dr_.position();
+  geomag::MagneticElements field;
+  try {
+    field = model_->evaluate(p.lat_rad / geodesy::deg, p.lon_rad / geodesy::deg,
+                             height_msl_m_ / 1000.0, config_.decimal_year);
+  } catch (const geomag::OutOfRange&) {
+    return;  // a date or place the model does not cover: no magnetic heading
+  }
+  status_.magnetic_deweighted = field.h_nt < config_.min_horizontal_field_nt;
+  if (status_.magnetic_deweighted) {
+    prefilter_.reset();
+    return;
+  }
+  const double true_magnetic = magnetic_heading_rad + field.declination_deg * geodesy::deg;
+  const auto mean = prefilter_.add(true_magnetic, dr_.dr_heading_rad(gyro_heading_rad_));
+  if (!mean) return;
+  const double r3 = magnetic_noise_variance(config_.magnetic_noise, field.h_nt, speed_mps_,
+                                            prefilter_.samples());
+  apply(Fusion::magnetic, {magnetic_minus_gyro(*mean, r3)});
+}
+
+void Navigator::on_baro(double t_s, double pressure_pa) {
+  double baro_m = 0;
+  try {
+    baro_m = config_.atmosphere.height_m(pressure_pa);
+  } catch (const atmosphere::OutOfRange&) {
+    return;
+  }
+  height_msl_m_ = baro_m + ekf_.x()(kBaroHeight);
+  if (t_s - last_map_baro_s_ < config_.map_baro_interval_s || map_ == nullptr) return;
+  last_map_baro_s_ = t_s;
+  const auto& p = dr_.position();
+  const auto map = map_->height(p.lat_rad / geodesy::deg, p.lon_rad / geodesy::deg);
+  status_.no_map = !map;
+  if (!map) return;
+  config_.process.map_height.variance = map->sigma_m * map->sigma_m;
+  apply(Fusion::map_baro, {map_minus_baro(map->height_msl_m, baro_m, config_.map_baro_white_sigma_m)});
+  height_msl_m_ = map->height_msl_m + ekf_.x()(kMapHeight);
+}
+
+void Navigator::on_gnss_position(double t_s, double lat_rad, double lon_rad,
+                                 std::optional<double> height_msl_m, double hdop, double vdop) {
+  (void)t_s;
+  const auto& p = dr_.position();
+  const double north = (lat_rad - p.lat_rad) * local_north_m(p.lat_rad);
+  const double east = geodesy::wrap_lon_rad(lon_rad - p.lon_rad) * local_east_m(p.lat_rad);
+  const double sigma = hdop * config_.gnss_sigma_per_hdop_m;
+  const auto m = gnss_position(north, east, sigma, sigma);
+  apply(Fusion::gnss_position, {m.north, m.east});
+  if (height_msl_m && map_ != nullptr) {
+    const auto map = map_->height(lat_rad / geodesy::deg, lon_rad / geodesy::deg);
+    if (map) {
+      apply(Fusion::map_gnss_height, {map_minus_gnss_height(map->height_msl_m, *height_msl_m, vdop,
+                                                           config_.gnss_sigma_per_vdop_m,
+                                                           config_.map_baro_white_sigma_m)});
+    }
+  }
+}
+
+void Navigator::on_gnss_velocity(double t_s, double vn_mps, double ve_mps) {
+  (void)t_s;
+  const auto m = gnss_velocity(vn_mps, ve_mps, speed_mps_, dr_.dr_heading_rad(gyro_heading_rad_),
+                               config_.gnss_velocity_sigma_mps);
+  apply(Fusion::gnss_velocity, {m.north, m.east});
+}
+
+void Navigator::on_transit_fix(double t_s, double lat_rad, double lon_rad, double max_elevation_rad,
+                               transit::Direction direction, transit::Side side,
+                               std::optional<double> static_sigma_m) {
+  (void)t_s;
+  transit::TransitPass pass;
+  pass.fix = {lat_rad, lon_rad, height_msl_m_};
+  pass.max_elevation_rad = max_elevation_rad;
+  pass.direction = direction;
+  pass.side = side;
+  FusionStatus& st = status_.fusion[static_cast<int>(Fusion::transit)];
+  const auto geometry = transit::reconstruct_pass(pass, config_.transit_model);
+  const Aiding supplied = aiding();
+  const auto sens = geometry.usable()
+                        ? transit::sensitivity(geometry, {supplied.vn_mps, supplied.ve_mps, 0.0})
+                        : transit::TransitSensitivity{};
+  if (!geometry.usable() || !sens.ok()) {
+    ++st.rejected;
+    return;
+  }
+  const auto& p = dr_.position();
+  const double north = (lat_rad - p.lat_rad) * local_north_m(p.lat_rad);
+  const double east = geodesy::wrap_lon_rad(lon_rad - p.lon_rad) * local_east_m(p.lat_rad);
+  const auto m = transit_fix(north, east, transit::filter_rows(sens), speed_mps_,
+                             dr_.dr_heading_rad(gyro_heading_rad_),
+                             static_sigma_m.value_or(config_.transit_static_sigma_m),
+                             ekf_.x()(kMapHeight));
+  apply(Fusion::transit, {m.north, m.east});
+}
+
+void Navigator::apply(Fusion type, std::initializer_list<ScalarMeasurement> set) {
+  const auto i = static_cast<std::size_t>(type);
+  FusionStatus& st = status_.fusion[i];
+  bool any = false;
+  for (const auto& m : set) {
+    const auto out = ekf_.update(m.z, m.h, m.r, config_.gate_sigma[i]);
+    st.last_innovation = out.innovation;
+    st.last_test_ratio = out.test_ratio;
+    out.accepted ? ++st.accepted : ++st.rejected;
+    any = any || out.accepted;
+  }
+  // Fold the estimates into the DR solution only after the whole set: every z of the set was formed
+  // against the DR solution as it was before it.
+  if (any) feed_back();
+}
+
+void Navigator::feed_back() {
+  const double north = ekf_.take(kNorth);
+  const double east = ekf_.take(kEast);
+  dr_.correct_position(north, east);
+  dr_.correct_scale(ekf_.take(kSpeedFactor));
+}
+
+void Navigator::dg_reset() {
+  dr_.correct_heading(ekf_.take(kGyroHeading));
+  last_dg_reset_s_ = now_s_;
+  ++status_.dg_resets;
+}
+
+Navigator::Aiding Navigator::aiding() const {
+  const Solution s = solution();
+  return {s.vn_mps, s.ve_mps, height_msl_m_};
+}
+
+Solution Navigator::solution() const {
+  Solution s;
+  s.time_s = now_s_;
+  const auto& x = ekf_.x();
+  // Between updates the position states hold what PHI carried over from an unfolded x5 (GC mode).
+  s.position = geodesy::dr_step(config_.dr.ellipsoid, dr_.position(), x(kNorth), x(kEast), 1.0);
+  s.position.height_m = height_msl_m_;
+  const auto& p = ekf_.P();
+  s.heading_rad = wrap_two_pi(dr_.dr_heading_rad(gyro_heading_rad_) + x(kGyroHeading));
+  s.speed_mps = speed_mps_ * (1.0 + x(kSpeedFactor));
+  s.vn_mps = s.speed_mps * std::cos(s.heading_rad);
+  s.ve_mps = s.speed_mps * std::sin(s.heading_rad);
+  s.sigma_north_m = std::sqrt(p(kNorth, kNorth));
+  s.sigma_east_m = std::sqrt(p(kEast, kEast));
+  s.sigma_height_m = std::sqrt(p(kMapHeight, kMapHeight));
+  s.sigma_heading_rad = std::sqrt(p(kGyroHeading, kGyroHeading));
+  return s;
+}
+
+}  // namespace plans::nav

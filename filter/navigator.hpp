@@ -1,0 +1,166 @@
+// The PLANS navigator: dead reckoning, the error-state EKF and the ten measurements joined into one
+// closed-loop estimator (report §6; digest §7). Every input is a plain value with its time on one
+// monotonic clock (seconds since an arbitrary origin), so the same code runs live, in replay and in
+// simulation. No I/O, no threads, no wall clock.
+//
+// Closed loop: after every accepted update the position states x7/x8 are folded into the DR
+// position, and x6 into the odometer scale; x5 is folded into the heading adjustment at the DG reset
+// (every dg_reset_interval_s in directional-gyro mode, report §6.5). In gyrocompass mode x5 is the
+// bounded Markov error of the gyrocompass and is never folded: the heading output is θ + x̂5.
+#pragma once
+
+#include <array>
+#include <initializer_list>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "filter/atmosphere.hpp"
+#include "filter/dead_reckoning.hpp"
+#include "filter/ekf.hpp"
+#include "filter/geomag.hpp"
+#include "filter/measurements.hpp"
+#include "filter/terrain.hpp"
+#include "filter/transit.hpp"
+
+namespace plans::nav {
+
+// The measurement types, for gating, counting and status.
+enum class Fusion { map_baro, map_gnss_height, magnetic, drift, transit, gnss_position, gnss_velocity };
+inline constexpr int kFusionTypes = 7;
+std::string_view name(Fusion f);
+
+struct NavigatorConfig {
+  DeadReckoningConfig dr;
+  ProcessModel process;
+  GyroMode initial_mode = GyroMode::gyrocompass;
+  double dg_fallback_latitude_deg = 80.0;  // above it gyrocompassing fails: the filter runs DG
+  double dg_reset_interval_s = 3600.0;     // fold x5 into the heading adjustment (DG mode)
+  double gyrocompass_error_rad = 1.0 * geodesy::deg;  // 1σ at the equator, grows as 1/cos(lat)
+
+  // Initial 1σ.
+  double initial_position_sigma_m = 100.0;
+  double initial_heading_sigma_rad = 2.0 * geodesy::deg;
+  double initial_scale_sigma = 0.01;
+  double initial_drift_sigma_rad_per_s = 4.848e-6;  // 1°/h
+
+  // Magnetic heading (z3).
+  MagneticNoise magnetic_noise;
+  int magnetic_prefilter_samples = 60;
+  double min_horizontal_field_nt = 1000.0;  // weaker: magnetic heading is not used (deweighted)
+  double decimal_year = 2026.0;             // for the magnetic model; set_decimal_year updates it
+
+  // Height (z1, z2).
+  atmosphere::StandardAtmosphere atmosphere = atmosphere::StandardAtmosphere::icao();
+  double map_baro_interval_s = 60.0;
+  double map_baro_white_sigma_m = 15.0;
+  double gnss_sigma_per_vdop_m = 8.0;
+
+  // Drift (z4): stationary in DG mode for this long gives one measurement.
+  double drift_interval_s = 60.0;
+  double drift_rate_sigma_rad_per_s = 2e-6;
+
+  // GNSS (z7–z10) and Transit (z5, z6).
+  double gnss_sigma_per_hdop_m = 5.0;
+  double gnss_velocity_sigma_mps = 0.1;
+  double transit_static_sigma_m = 50.0;
+  transit::TransitModel transit_model;
+
+  // χ² gate per measurement type, in sigmas (≤ 0: no gate).
+  std::array<double, kFusionTypes> gate_sigma{5, 5, 5, 5, 5, 5, 5};
+};
+
+struct FusionStatus {
+  long accepted = 0;
+  long rejected = 0;
+  double last_innovation = 0;
+  double last_test_ratio = 0;
+};
+
+struct NavigatorStatus {
+  GyroMode mode = GyroMode::gyrocompass;
+  bool dg_fallback = false;          // running DG because of latitude
+  bool magnetic_deweighted = false;  // the field is too weak for magnetic heading here
+  bool no_map = false;               // the last map read found no elevation data
+  std::array<FusionStatus, kFusionTypes> fusion{};
+  long dg_resets = 0;
+};
+
+// What the navigator believes: position, heading, speed and their 1σ.
+struct Solution {
+  double time_s = 0;
+  geodesy::Position position;  // lat/lon rad; height_m above mean sea level
+  double heading_rad = 0;      // [0, 2π), +cw from true north
+  double speed_mps = 0;
+  double vn_mps = 0, ve_mps = 0;
+  double sigma_north_m = 0, sigma_east_m = 0, sigma_height_m = 0, sigma_heading_rad = 0;
+};
+
+class Navigator {
+ public:
+  // model and map may be null (no magnetic heading, no map); if given they must outlive the navigator.
+  Navigator(const NavigatorConfig& config, const geodesy::Position& start, double start_time_s,
+            const geomag::MagneticModel* model, const terrain::ElevationMap* map);
+
+  // Gyro output: heading (rad, +cw from its north), the unit's mode and settle flag.
+  void on_gyro(double t_s, double heading_rad, GyroMode unit_mode, bool fault = false);
+  // Odometer reading: one DR step and one filter prediction. pitch_rad if an attitude sensor has it.
+  DrStepResult on_odometer(double t_s, const OdometerReading& reading,
+                           std::optional<double> pitch_rad = std::nullopt);
+  // Flux-valve heading, rad clockwise from magnetic north (calibration already applied).
+  void on_magnetic_heading(double t_s, double magnetic_heading_rad);
+  // Static pressure, Pa.
+  void on_baro(double t_s, double pressure_pa);
+  // GNSS position: height above mean sea level; HDOP/VDOP (or pass σ/DOP-scale 1 with GST's σ).
+  void on_gnss_position(double t_s, double lat_rad, double lon_rad, std::optional<double> height_msl_m,
+                        double hdop, double vdop);
+  void on_gnss_velocity(double t_s, double vn_mps, double ve_mps);
+  // A Transit-type fix at closest approach (taken now), with the pass description of $PPLTF.
+  void on_transit_fix(double t_s, double lat_rad, double lon_rad, double max_elevation_rad,
+                      transit::Direction direction, transit::Side side,
+                      std::optional<double> static_sigma_m = std::nullopt);
+
+  void set_decimal_year(double year) { config_.decimal_year = year; }
+
+  Solution solution() const;
+  // The velocity and height fed to the receiver (closed loop): the filter's estimates.
+  struct Aiding {
+    double vn_mps = 0, ve_mps = 0, height_msl_m = 0;
+  };
+  Aiding aiding() const;
+
+  const NavigatorStatus& status() const { return status_; }
+  const ErrorStateEkf& ekf() const { return ekf_; }
+  const DeadReckoner& dead_reckoner() const { return dr_; }
+
+ private:
+  void apply(Fusion type, std::initializer_list<ScalarMeasurement> set);
+  void feed_back();
+  void dg_reset();
+  void update_mode();
+  double local_north_m(double lat_rad) const;
+  double local_east_m(double lat_rad) const;
+  ProcessModel process_model() const;
+
+  NavigatorConfig config_;
+  const geomag::MagneticModel* model_;
+  const terrain::ElevationMap* map_;
+  DeadReckoner dr_;
+  ErrorStateEkf ekf_;
+  NavigatorStatus status_;
+  HeadingPrefilter prefilter_;
+
+  double now_s_;
+  double gyro_heading_rad_ = 0;
+  GyroMode unit_mode_;
+  bool gyro_valid_ = false;
+  double speed_mps_ = 0;      // last DR speed S
+  double height_msl_m_ = 0;   // best height: map + x̂1 when the map answers, else baro + x̂2
+  double last_map_baro_s_;
+  double last_dg_reset_s_;
+  std::optional<double> stationary_since_s_;
+  double stationary_gyro_rad_ = 0;
+};
+
+}  // namespace plans::nav

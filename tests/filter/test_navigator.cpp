@@ -1,0 +1,194 @@
+// The navigator on synthetic drives: a truth trajectory, sensors made from it with known errors, and
+// the observability cases of the report: GNSS velocity fixes heading and odometer scale while moving,
+// stationary DG measures drift, a Transit fix taken while moving corrects heading in DG mode.
+#include "filter/navigator.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <random>
+
+#include "filter/gridref.hpp"
+
+namespace plans::nav {
+namespace {
+
+using geodesy::deg;
+using geodesy::pi;
+
+// A vehicle driving a constant true heading and speed, with an odometer of known scale error and a gyro
+// of known heading error and drift; it feeds a Navigator at 4 Hz.
+struct Drive {
+  NavigatorConfig config;
+  geodesy::Position truth;
+  double heading_rad;
+  double speed_mps;
+  double gyro_error_rad = 0;        // x5 = true − gyro at t = 0
+  double gyro_drift_rad_per_s = 0;  // gyro output drifts +cw at this rate
+  double odometer_over_read = 0;    // odometer distance = true · (1 + this)
+  double t = 0;
+  double pulse_carry = 0;
+  std::uint32_t pulses = 0;
+  std::uint16_t sensor_ms = 0;
+  Navigator nav;
+
+  Drive(NavigatorConfig c, geodesy::Position start, double heading, double speed, GyroMode mode)
+      : config(with_mode(c, mode)), truth(start), heading_rad(heading), speed_mps(speed),
+        nav(config, start, 0.0, nullptr, nullptr) {}
+
+  static NavigatorConfig with_mode(NavigatorConfig c, GyroMode mode) {
+    c.initial_mode = mode;
+    return c;
+  }
+  double gyro_heading() const { return heading_rad - gyro_error_rad + gyro_drift_rad_per_s * t; }
+
+  void step() {
+    const double dt = 0.25;
+    t += dt;
+    truth = geodesy::dr_step(config.dr.ellipsoid, truth, speed_mps * std::cos(heading_rad),
+                             speed_mps * std::sin(heading_rad), dt);
+    pulse_carry += speed_mps * dt * (1 + odometer_over_read) / config.dr.metres_per_pulse;
+    const auto whole = static_cast<std::uint32_t>(pulse_carry);
+    pulse_carry -= whole;
+    pulses += whole;
+    sensor_ms = static_cast<std::uint16_t>(sensor_ms + 250);
+    nav.on_gyro(t, gyro_heading(), config.initial_mode);
+    nav.on_odometer(t, {pulses, sensor_ms});
+  }
+  void run(double seconds, const std::function<void()>& every_30s = {}) {
+    const int steps = static_cast<int>(seconds / 0.25);
+    for (int i = 0; i < steps; ++i) {
+      step();
+      if (every_30s && static_cast<int>(std::round(t * 4)) % 120 == 0) every_30s();
+    }
+  }
+  double heading_error_deg() const {
+    return std::remainder(heading_rad - nav.solution().heading_rad, 2 * pi) / deg;
+  }
+  double position_error_m() const {
+    const auto s = nav.solution().position;
+    return gridref::geodesic_inverse(truth.lat_rad / deg, truth.lon_rad / deg, s.lat_rad / deg,
+                                     s.lon_rad / deg).distance_m;
+  }
+};
+
+TEST(Navigator, GnssVelocityFixesHeadingAndOdometerScaleWhileMoving) {
+  Drive d({}, {65 * deg, -100 * deg, 0}, 45 * deg, 10.0, GyroMode::gyrocompass);
+  d.gyro_error_rad = 2.0 * deg;
+  d.odometer_over_read = 0.01;
+  std::mt19937_64 rng(65);
+  std::normal_distribution<double> n01;
+  d.run(1200.0, [&] {
+    const double vn = d.speed_mps * std::cos(d.heading_rad) + 0.05 * n01(rng);
+    const double ve = d.speed_mps * std::sin(d.heading_rad) + 0.05 * n01(rng);
+    d.nav.on_gnss_velocity(d.t, vn, ve);
+    d.nav.on_gnss_position(d.t, d.truth.lat_rad + 3.0 * n01(rng) / 6.4e6, d.truth.lon_rad, std::nullopt, 1.0, 1.0);
+  });
+  EXPECT_LT(std::abs(d.heading_error_deg()), 0.2) << d.heading_error_deg();
+  // The scale error is folded into metres/pulse: 1 % over-read → 1/1.01 of nominal.
+  EXPECT_NEAR(d.nav.dead_reckoner().metres_per_pulse() / d.config.dr.metres_per_pulse, 1 / 1.01, 0.001);
+  EXPECT_LT(d.position_error_m(), 15.0);
+  const auto& st = d.nav.status().fusion[static_cast<int>(Fusion::gnss_velocity)];
+  EXPECT_EQ(st.rejected, 0);
+  EXPECT_GE(st.accepted, 78);
+}
+
+TEST(Navigator, DeadReckoningAloneDriftsWithTheHeadingError) {
+  Drive d({}, {65 * deg, -100 * deg, 0}, 45 * deg, 10.0, GyroMode::gyrocompass);
+  d.gyro_error_rad = 2.0 * deg;
+  d.run(1200.0);
+  // 12 km at 2° off: about 420 m, and the filter's own 1σ has grown to cover it.
+  EXPECT_NEAR(d.position_error_m(), 12000 * 2 * deg, 20.0);
+  EXPECT_NEAR(std::abs(d.heading_error_deg()), 2.0, 1e-6);
+}
+
+TEST(Navigator, StationaryDirectionalGyroMeasuresItsDrift) {
+  NavigatorConfig c;
+  c.initial_drift_sigma_rad_per_s = 2 * 4.848e-6;
+  Drive d(c, {75 * deg, -99 * deg, 0}, 10 * deg, 0.0, GyroMode::directional);
+  d.gyro_drift_rad_per_s = 1.0 * deg / 3600;  // 1°/h clockwise
+  d.run(1800.0);
+  const auto& st = d.nav.status().fusion[static_cast<int>(Fusion::drift)];
+  EXPECT_GE(st.accepted, 28);
+  // x4 = dx5/dt = −(gyro drift).
+  EXPECT_NEAR(d.nav.ekf().x()(kGyroDrift), -d.gyro_drift_rad_per_s, 0.1 * d.gyro_drift_rad_per_s);
+}
+
+TEST(Navigator, ATransitFixTakenWhileMovingCorrectsHeadingInDirectionalGyroMode) {
+  Drive d({}, {65 * deg, -100 * deg, 0}, 45 * deg, 10.0, GyroMode::directional);
+  d.gyro_error_rad = 3.0 * deg;
+  d.config.initial_heading_sigma_rad = 4.0 * deg;
+  d.nav = Navigator(d.config, d.truth, 0.0, nullptr, nullptr);
+  d.run(2400.0);
+  const double before = d.heading_error_deg();
+  ASSERT_NEAR(std::abs(before), 3.0, 0.01);
+
+  // The receiver, told the filter's velocity and height, solves the pass; its fix carries the error of
+  // that supplied velocity.
+  transit::TransitPass pass;
+  pass.fix = {d.truth.lat_rad, d.truth.lon_rad, 0.0};
+  pass.max_elevation_rad = 40 * deg;
+  const auto g = transit::reconstruct_pass(pass);
+  ASSERT_TRUE(g.usable());
+  transit::ReceiverTrack track;
+  track.vn_mps = d.speed_mps * std::cos(d.heading_rad);
+  track.ve_mps = d.speed_mps * std::sin(d.heading_rad);
+  const auto counts = transit::simulate_counts(g, track, 0.0);
+  const auto supplied = d.nav.aiding();
+  const auto fix = transit::solve_fix(g, counts, supplied.height_msl_m, supplied.vn_mps, supplied.ve_mps);
+  ASSERT_TRUE(fix.converged());
+  const auto& ell = d.config.dr.ellipsoid;
+  const double lat = d.truth.lat_rad + fix.north_m / ell.meridional_radius_m(d.truth.lat_rad);
+  const double lon = d.truth.lon_rad + fix.east_m / (ell.prime_vertical_radius_m(d.truth.lat_rad) *
+                                                     std::cos(d.truth.lat_rad));
+  const double position_before = d.position_error_m();
+  d.nav.on_transit_fix(d.t, lat, lon, 40 * deg, transit::Direction::northbound, transit::Side::east);
+  const auto& st = d.nav.status().fusion[static_cast<int>(Fusion::transit)];
+  EXPECT_EQ(st.accepted, 2);
+  std::printf("heading error %.3f -> %.3f deg, position error %.1f -> %.1f m\n", before, d.heading_error_deg(), position_before, d.position_error_m());
+  // Measured: 3.0° → 0.03° and 1 253 m → 19 m from this one fix.
+  EXPECT_LT(std::abs(d.heading_error_deg()), 0.3) << d.heading_error_deg();
+  EXPECT_LT(d.position_error_m(), 100.0);
+}
+
+TEST(Navigator, FallsBackToDirectionalGyroAboveTheConfiguredLatitude) {
+  Drive d({}, {80.5 * deg, 20 * deg, 0}, 0.0, 5.0, GyroMode::gyrocompass);
+  d.run(10.0);
+  EXPECT_TRUE(d.nav.status().dg_fallback);
+  EXPECT_EQ(d.nav.status().mode, GyroMode::directional);
+  EXPECT_TRUE(d.nav.ekf().drift_state_active());
+  Drive s({}, {79.5 * deg, 20 * deg, 0}, 0.0, 5.0, GyroMode::gyrocompass);
+  s.run(10.0);
+  EXPECT_FALSE(s.nav.status().dg_fallback);
+  EXPECT_EQ(s.nav.status().mode, GyroMode::gyrocompass);
+}
+
+TEST(Navigator, DirectionalGyroResetFoldsHeadingIntoTheAdjustmentHourly) {
+  Drive d({}, {65 * deg, -100 * deg, 0}, 45 * deg, 10.0, GyroMode::directional);
+  d.gyro_error_rad = 2.0 * deg;
+  d.run(3700.0, [&] {
+    d.nav.on_gnss_velocity(d.t, d.speed_mps * std::cos(d.heading_rad), d.speed_mps * std::sin(d.heading_rad));
+  });
+  EXPECT_EQ(d.nav.status().dg_resets, 1);
+  EXPECT_NEAR(d.nav.dead_reckoner().heading_adjustment_rad() / deg, 2.0, 0.2);
+  EXPECT_LT(std::abs(d.nav.ekf().x()(kGyroHeading)) / deg, 0.2);
+  EXPECT_LT(std::abs(d.heading_error_deg()), 0.2);
+}
+
+TEST(Navigator, GatedOutlierIsCountedAndIgnored) {
+  Drive d({}, {65 * deg, -100 * deg, 0}, 45 * deg, 10.0, GyroMode::gyrocompass);
+  d.run(60.0);
+  const auto before = d.nav.solution().position;
+  // A GNSS position 5 km off with HDOP 1: far outside the 5σ gate.
+  d.nav.on_gnss_position(d.t, d.truth.lat_rad + 5000.0 / 6.36e6, d.truth.lon_rad, std::nullopt, 1.0, 1.0);
+  const auto& st = d.nav.status().fusion[static_cast<int>(Fusion::gnss_position)];
+  EXPECT_EQ(st.rejected, 1);
+  EXPECT_EQ(st.accepted, 1);  // the east component agreed
+  // The north jump was not taken: the solution moved by centimetres (the east update's correlations).
+  EXPECT_NEAR(d.nav.solution().position.lat_rad, before.lat_rad, 1.0 / 6.36e6);
+}
+
+}  // namespace
+}  // namespace plans::nav
