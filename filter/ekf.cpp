@@ -111,4 +111,16 @@ double ErrorStateEkf::take(StateIndex i) {
   return v;
 }
 
+void ErrorStateEkf::reinitialise(StateIndex i, double variance) {
+  x_(i) = 0.0;
+  p_.row(i).setZero();
+  p_.col(i).setZero();
+  p_(i, i) = variance;
+}
+
+void ErrorStateEkf::add_position_noise(double variance_m2) {
+  p_(kNorth, kNorth) += variance_m2;
+  p_(kEast, kEast) += variance_m2;
+}
+
 }  // namespace plans::nav

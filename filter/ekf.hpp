@@ -70,6 +70,13 @@ class ErrorStateEkf {
   // the corrected solution is what the state's variance already describes.
   double take(StateIndex i);
 
+  // Start state i afresh: estimate 0, the given variance, no correlation with the others (used when
+  // the heading adjustment is first set from the magnetic heading).
+  void reinitialise(StateIndex i, double variance);
+
+  // Add white process noise to the position states (odometer-invalid mode: the vehicle may move).
+  void add_position_noise(double variance_m2);
+
  private:
   void pin_drift();
 

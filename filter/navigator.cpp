@@ -39,6 +39,17 @@ std::string_view name(Fusion f) {
   return "?";
 }
 
+std::string_view name(Sensor s) {
+  switch (s) {
+    case Sensor::odometer: return "odometer";
+    case Sensor::gyro: return "gyro";
+    case Sensor::magnetic: return "magnetic";
+    case Sensor::baro: return "baro";
+    case Sensor::gnss: return "gnss";
+  }
+  return "?";
+}
+
 Navigator::Navigator(const NavigatorConfig& config, const geodesy::Position& start,
                      double start_time_s, const geomag::MagneticModel* model,
                      const terrain::ElevationMap* map)
@@ -54,7 +65,69 @@ Navigator::Navigator(const NavigatorConfig& config, const geodesy::Position& sta
       last_map_baro_s_(start_time_s - config.map_baro_interval_s),
       last_dg_reset_s_(start_time_s) {
   status_.mode = ekf_.mode();
+  status_.heading_initialised = config.heading_known_at_start;
+  status_.gyro_settled = config.initial_mode != GyroMode::settling;
   update_mode();
+  refresh_staleness();
+}
+
+void Navigator::heard(Sensor s, double t_s) {
+  status_.sensors[static_cast<std::size_t>(s)].last_s = t_s;
+  refresh_staleness();
+}
+
+void Navigator::refresh_staleness() {
+  for (std::size_t i = 0; i < status_.sensors.size(); ++i) {
+    auto& st = status_.sensors[i];
+    st.stale = !st.last_s || now_s_ - *st.last_s > config_.sensor_timeout_s[i];
+  }
+}
+
+bool Navigator::heading_fusion_allowed() const {
+  return gyro_valid_ && status_.gyro_settled;
+}
+
+void Navigator::monitor_settling(double t_s, double heading_rad) {
+  if (unit_mode_ != GyroMode::settling) {
+    settle_window_.clear();
+    status_.gyro_settled = true;
+    return;
+  }
+  if (status_.gyro_settled) return;  // settled stays settled until the unit leaves settling
+  settle_window_.push_back({t_s, heading_rad});
+  while (settle_window_.size() > 1 && t_s - settle_window_[1].t_s >= config_.settle_window_s) {
+    settle_window_.erase(settle_window_.begin());
+  }
+  if (t_s - settle_window_.front().t_s < config_.settle_window_s) return;
+  double lo = 0, hi = 0;
+  for (const auto& h : settle_window_) {
+    const double d = std::remainder(h.heading_rad - settle_window_.front().heading_rad, 2.0 * geodesy::pi);
+    lo = std::min(lo, d);
+    hi = std::max(hi, d);
+  }
+  status_.gyro_settled = hi - lo <= config_.settle_spread_rad;
+}
+
+void Navigator::set_odometer_valid(bool valid) { status_.odometer_invalid = !valid; }
+
+void Navigator::predict_to(double t_s, double distance_m, double heading_rad) {
+  const double dt = t_s - now_s_;
+  if (dt <= 0.0) return;
+  now_s_ = t_s;
+  // PHI's S·dt is the distance the DR solution moved over the prediction interval.
+  ekf_.predict(dt, {distance_m / dt, heading_rad}, process_model());
+  if (status_.odometer_invalid) ekf_.add_position_noise(config_.odometer_invalid_walk_m2_per_s * dt);
+  update_mode();
+  if (ekf_.mode() == GyroMode::directional && t_s - last_dg_reset_s_ >= config_.dg_reset_interval_s) {
+    dg_reset();
+  }
+  refresh_staleness();
+}
+
+void Navigator::on_time(double t_s) {
+  speed_mps_ = 0.0;
+  stationary_since_s_.reset();
+  predict_to(t_s, 0.0, dr_.dr_heading_rad(gyro_heading_rad_));
 }
 
 double Navigator::local_north_m(double lat_rad) const {
@@ -86,34 +159,34 @@ void Navigator::update_mode() {
     ekf_.set_mode(want, config_.initial_drift_sigma_rad_per_s * config_.initial_drift_sigma_rad_per_s);
     if (want == GyroMode::directional) last_dg_reset_s_ = now_s_;
   }
-  status_.mode = unit_mode_ == GyroMode::settling ? GyroMode::settling : ekf_.mode();
+  status_.mode = unit_mode_ == GyroMode::settling && !status_.gyro_settled ? GyroMode::settling : ekf_.mode();
 }
 
 void Navigator::on_gyro(double t_s, double heading_rad, GyroMode unit_mode, bool fault) {
-  (void)t_s;
   gyro_valid_ = !fault && unit_mode != GyroMode::off;
   if (gyro_valid_) gyro_heading_rad_ = heading_rad;
   unit_mode_ = unit_mode;
+  monitor_settling(t_s, heading_rad);
   update_mode();
+  if (gyro_valid_) heard(Sensor::gyro, t_s);
 }
 
 DrStepResult Navigator::on_odometer(double t_s, const OdometerReading& reading,
                                     std::optional<double> pitch_rad) {
-  const DrStepResult r = dr_.on_odometer(reading, gyro_heading_rad_, pitch_rad);
-  const double dt = t_s - now_s_;
-  if (dt <= 0.0) return r;
-  now_s_ = t_s;
-  // PHI's S·dt is the distance the DR solution moved over the prediction interval.
-  const double distance = r.outcome == DrOutcome::integrated ? r.distance_m : 0.0;
-  speed_mps_ = r.outcome == DrOutcome::integrated ? r.speed_mps : 0.0;
-  ekf_.predict(dt, {distance / dt, r.heading_rad}, process_model());
-  update_mode();
-
-  if (ekf_.mode() == GyroMode::directional && t_s - last_dg_reset_s_ >= config_.dg_reset_interval_s) {
-    dg_reset();
+  if (!reading.fault) heard(Sensor::odometer, t_s);
+  if (status_.odometer_invalid) {
+    // The odometer says nothing about the motion: the position walks and fixes carry it.
+    on_time(t_s);
+    return {};
   }
+  const DrStepResult r = dr_.on_odometer(reading, gyro_heading_rad_, pitch_rad);
+  if (t_s <= now_s_) return r;
+  const bool moved = r.outcome == DrOutcome::integrated;
+  speed_mps_ = moved ? r.speed_mps : 0.0;
+  predict_to(t_s, moved ? r.distance_m : 0.0, r.heading_rad);
+
   // z4: stationary in DG mode, successive gyro headings measure the drift.
-  const bool still = r.outcome == DrOutcome::integrated && r.distance_m == 0.0;
+  const bool still = moved && r.distance_m == 0.0;
   if (ekf_.mode() == GyroMode::directional && still && gyro_valid_) {
     if (!stationary_since_s_) {
       stationary_since_s_ = t_s;
@@ -132,8 +205,8 @@ DrStepResult Navigator::on_odometer(double t_s, const OdometerReading& reading,
 }
 
 void Navigator::on_magnetic_heading(double t_s, double magnetic_heading_rad) {
-  (void)t_s;
-  if (model_ == nullptr || !gyro_valid_ || unit_mode_ == GyroMode::settling) return;
+  heard(Sensor::magnetic, t_s);
+  if (model_ == nullptr || !heading_fusion_allowed()) return;
   const auto& p = dr_.position();
   geomag::MagneticElements field;
   try {
@@ -152,10 +225,19 @@ void Navigator::on_magnetic_heading(double t_s, double magnetic_heading_rad) {
   if (!mean) return;
   const double r3 = magnetic_noise_variance(config_.magnetic_noise, field.h_nt, speed_mps_,
                                             prefilter_.samples());
+  if (!status_.heading_initialised) {
+    // A DG start without heading: the magnetic heading gives the heading adjustment, with the
+    // magnetic error (its noise and the declination's Markov part) as its uncertainty.
+    dr_.correct_heading(*mean);
+    ekf_.reinitialise(kGyroHeading, r3 + config_.process.mag_heading.variance);
+    status_.heading_initialised = true;
+    return;
+  }
   apply(Fusion::magnetic, {magnetic_minus_gyro(*mean, r3)});
 }
 
 void Navigator::on_baro(double t_s, double pressure_pa) {
+  heard(Sensor::baro, t_s);
   double baro_m = 0;
   try {
     baro_m = config_.atmosphere.height_m(pressure_pa);
@@ -176,7 +258,7 @@ void Navigator::on_baro(double t_s, double pressure_pa) {
 
 void Navigator::on_gnss_position(double t_s, double lat_rad, double lon_rad,
                                  std::optional<double> height_msl_m, double hdop, double vdop) {
-  (void)t_s;
+  heard(Sensor::gnss, t_s);
   const auto& p = dr_.position();
   const double north = (lat_rad - p.lat_rad) * local_north_m(p.lat_rad);
   const double east = geodesy::wrap_lon_rad(lon_rad - p.lon_rad) * local_east_m(p.lat_rad);
@@ -194,7 +276,7 @@ void Navigator::on_gnss_position(double t_s, double lat_rad, double lon_rad,
 }
 
 void Navigator::on_gnss_velocity(double t_s, double vn_mps, double ve_mps) {
-  (void)t_s;
+  heard(Sensor::gnss, t_s);
   const auto m = gnss_velocity(vn_mps, ve_mps, speed_mps_, dr_.dr_heading_rad(gyro_heading_rad_),
                                config_.gnss_velocity_sigma_mps);
   apply(Fusion::gnss_velocity, {m.north, m.east});

@@ -31,6 +31,11 @@ enum class Fusion { map_baro, map_gnss_height, magnetic, drift, transit, gnss_po
 inline constexpr int kFusionTypes = 7;
 std::string_view name(Fusion f);
 
+// The inputs whose silence is watched (timeouts in NavigatorConfig::sensor_timeout_s).
+enum class Sensor { odometer, gyro, magnetic, baro, gnss };
+inline constexpr int kSensors = 5;
+std::string_view name(Sensor s);
+
 struct NavigatorConfig {
   DeadReckoningConfig dr;
   ProcessModel process;
@@ -38,6 +43,19 @@ struct NavigatorConfig {
   double dg_fallback_latitude_deg = 80.0;  // above it gyrocompassing fails: the filter runs DG
   double dg_reset_interval_s = 3600.0;     // fold x5 into the heading adjustment (DG mode)
   double gyrocompass_error_rad = 1.0 * geodesy::deg;  // 1σ at the equator, grows as 1/cos(lat)
+  // false: starting in DG mode without a heading; the first magnetic batch sets the heading
+  // adjustment (report §6.5), and until then no magnetic update is made.
+  bool heading_known_at_start = true;
+  // Settle monitor for a settling gyrocompass (report §3.1): settled once the gyro heading stays
+  // within settle_spread_rad for settle_window_s, or when the unit itself reports gyrocompass mode.
+  // Until then there is no magnetic heading fusion.
+  double settle_window_s = 600.0;
+  double settle_spread_rad = 0.2 * geodesy::deg;
+  // Odometer-invalid mode (amphibious, drifting ice: s7, t7): the position random walk that
+  // replaces odometer speed, m²/s (1 m²/s: 1σ grows to 60 m in an hour).
+  double odometer_invalid_walk_m2_per_s = 1.0;
+  // A sensor silent for longer than this is reported stale, s: odometer, gyro, magnetic, baro, GNSS.
+  std::array<double, kSensors> sensor_timeout_s{1.0, 1.0, 5.0, 120.0, 60.0};
 
   // Initial 1σ.
   double initial_position_sigma_m = 100.0;
@@ -78,8 +96,17 @@ struct FusionStatus {
   double last_test_ratio = 0;
 };
 
+struct SensorStatus {
+  std::optional<double> last_s;  // time of the last input, none yet if empty
+  bool stale = false;            // silent for longer than its timeout (or never heard)
+};
+
 struct NavigatorStatus {
   GyroMode mode = GyroMode::gyrocompass;
+  bool gyro_settled = true;          // false while a settling gyrocompass is not yet settled
+  bool heading_initialised = true;   // false until a DG start without heading has its heading
+  bool odometer_invalid = false;     // odometer-invalid mode is on
+  std::array<SensorStatus, kSensors> sensors{};
   bool dg_fallback = false;          // running DG because of latitude
   bool magnetic_deweighted = false;  // the field is too weak for magnetic heading here
   bool no_map = false;               // the last map read found no elevation data
@@ -122,6 +149,11 @@ class Navigator {
                       std::optional<double> static_sigma_m = std::nullopt);
 
   void set_decimal_year(double year) { config_.decimal_year = year; }
+  // Odometer-invalid mode on (false) or off (true).
+  void set_odometer_valid(bool valid);
+  // Advance the filter to t_s without an odometer reading (at rest, or odometer-invalid) and refresh
+  // the sensors' staleness; the daemon calls it when the odometer falls silent.
+  void on_time(double t_s);
 
   Solution solution() const;
   // The velocity and height fed to the receiver (closed loop): the filter's estimates.
@@ -142,6 +174,11 @@ class Navigator {
   double local_north_m(double lat_rad) const;
   double local_east_m(double lat_rad) const;
   ProcessModel process_model() const;
+  void predict_to(double t_s, double distance_m, double heading_rad);
+  void heard(Sensor s, double t_s);
+  void refresh_staleness();
+  void monitor_settling(double t_s, double heading_rad);
+  bool heading_fusion_allowed() const;
 
   NavigatorConfig config_;
   const geomag::MagneticModel* model_;
@@ -161,6 +198,10 @@ class Navigator {
   double last_dg_reset_s_;
   std::optional<double> stationary_since_s_;
   double stationary_gyro_rad_ = 0;
+  struct HeadingSample {
+    double t_s, heading_rad;
+  };
+  std::vector<HeadingSample> settle_window_;
 };
 
 }  // namespace plans::nav

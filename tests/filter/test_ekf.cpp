@@ -250,3 +250,27 @@ TEST(Feedback, TakeReturnsTheEstimateAndZeroesIt) {
 
 }  // namespace
 }  // namespace plans::nav
+
+namespace plans::nav {
+namespace {
+
+TEST(Reinitialise, ClearsCorrelationsAndSetsTheVariance) {
+  ErrorStateEkf f(GyroMode::directional, StateVector::Zero(), initial_p());
+  MeasurementRow h = MeasurementRow::Zero();
+  h(kNorth) = 1;
+  h(kGyroHeading) = 500;
+  f.predict(100.0, {10.0, 0.3}, ProcessModel{});
+  f.update(50.0, h, 100.0, 0.0);
+  ASSERT_NE(f.P()(kNorth, kGyroHeading), 0.0);
+  f.reinitialise(kGyroHeading, 0.01);
+  EXPECT_EQ(f.x()(kGyroHeading), 0.0);
+  EXPECT_EQ(f.P()(kGyroHeading, kGyroHeading), 0.01);
+  EXPECT_EQ(f.P()(kNorth, kGyroHeading), 0.0);
+  EXPECT_EQ(f.P()(kGyroHeading, kNorth), 0.0);
+  const double pn = f.P()(kNorth, kNorth);
+  f.add_position_noise(4.0);
+  EXPECT_EQ(f.P()(kNorth, kNorth), pn + 4.0);
+}
+
+}  // namespace
+}  // namespace plans::nav

@@ -10,7 +10,10 @@
 #include <functional>
 #include <random>
 
+#include "filter/grid.hpp"
 #include "tests/filter/synthetic_drive.hpp"
+
+#include <fstream>
 
 namespace plans::nav {
 namespace {
@@ -134,6 +137,158 @@ TEST(Navigator, GatedOutlierIsCountedAndIgnored) {
   EXPECT_EQ(st.accepted, 1);  // the east component agreed
   // The north jump was not taken: the solution moved by centimetres (the east update's correlations).
   EXPECT_NEAR(d.nav.solution().position.lat_rad, before.lat_rad, 1.0 / 6.36e6);
+}
+
+geomag::MagneticModel wmm2025() {
+  std::ifstream in(PLANS_SOURCE_DATA_DIR "/geomag/WMM2025.COF");
+  return geomag::MagneticModel::from_wmm_cof(in, "WMM2025.COF");
+}
+
+// Drive with a flux valve at 1 Hz: magnetic heading = true heading − declination + white noise.
+void drive_with_flux_valve(Drive& d, const geomag::MagneticModel& model, double seconds, double noise_deg,
+                           std::mt19937_64& rng) {
+  std::normal_distribution<double> n01;
+  const int steps = static_cast<int>(seconds / 0.25);
+  for (int i = 0; i < steps; ++i) {
+    d.step();
+    if (i % 4 == 3) {
+      const auto f = model.evaluate(d.truth.lat_rad / deg, d.truth.lon_rad / deg, 0.0, d.config.decimal_year);
+      d.nav.on_magnetic_heading(d.t, d.heading_rad - f.declination_deg * deg + noise_deg * deg * n01(rng));
+    }
+  }
+}
+
+TEST(Navigator, MagneticHeadingBoundsTheGyrocompassError) {
+  const auto model = wmm2025();
+  Drive d({}, {65 * deg, -100 * deg, 0}, 45 * deg, 10.0, GyroMode::gyrocompass);
+  d.gyro_error_rad = 2.0 * deg;
+  d.nav = Navigator(d.config, d.truth, 0.0, &model, nullptr);
+  std::mt19937_64 rng(3);
+  drive_with_flux_valve(d, model, 2400.0, 1.0, rng);
+  const auto& st = d.nav.status().fusion[static_cast<int>(Fusion::magnetic)];
+  EXPECT_GE(st.accepted, 38);
+  EXPECT_EQ(st.rejected, 0);
+  EXPECT_FALSE(d.nav.status().magnetic_deweighted);
+  EXPECT_LT(std::abs(d.heading_error_deg()), 0.7) << d.heading_error_deg();
+}
+
+TEST(Navigator, MagneticHeadingIsDeweightedWhereTheFieldIsWeak) {
+  const auto model = wmm2025();
+  NavigatorConfig c;
+  c.min_horizontal_field_nt = 1e6;  // nowhere is the field this strong
+  Drive d(c, {65 * deg, -100 * deg, 0}, 45 * deg, 10.0, GyroMode::gyrocompass);
+  d.nav = Navigator(d.config, d.truth, 0.0, &model, nullptr);
+  std::mt19937_64 rng(3);
+  drive_with_flux_valve(d, model, 300.0, 1.0, rng);
+  EXPECT_TRUE(d.nav.status().magnetic_deweighted);
+  EXPECT_EQ(d.nav.status().fusion[static_cast<int>(Fusion::magnetic)].accepted, 0);
+}
+
+TEST(Navigator, DirectionalGyroStartWithoutHeadingTakesItFromTheMagneticHeading) {
+  const auto model = wmm2025();
+  NavigatorConfig c;
+  c.heading_known_at_start = false;
+  Drive d(c, {65 * deg, -100 * deg, 0}, 45 * deg, 10.0, GyroMode::directional);
+  d.gyro_error_rad = 30.0 * deg;  // the DG's heading is arbitrary at start
+  d.nav = Navigator(d.config, d.truth, 0.0, &model, nullptr);
+  EXPECT_FALSE(d.nav.status().heading_initialised);
+  std::mt19937_64 rng(4);
+  drive_with_flux_valve(d, model, 61.0, 1.0, rng);
+  EXPECT_TRUE(d.nav.status().heading_initialised);
+  EXPECT_LT(std::abs(d.heading_error_deg()), 1.0) << d.heading_error_deg();
+  EXPECT_NEAR(d.nav.dead_reckoner().heading_adjustment_rad() / deg, 30.0, 1.0);
+  EXPECT_EQ(d.nav.status().fusion[static_cast<int>(Fusion::magnetic)].accepted, 0);  // it set, not updated
+}
+
+TEST(Navigator, SettlingGyrocompassGetsNoMagneticFusionUntilSettled) {
+  const auto model = wmm2025();
+  NavigatorConfig c;
+  c.settle_window_s = 300.0;
+  Drive d(c, {65 * deg, -100 * deg, 0}, 45 * deg, 0.0, GyroMode::settling);
+  d.nav = Navigator(d.config, d.truth, 0.0, &model, nullptr);
+  std::mt19937_64 rng(5);
+  // The settling gyro swings by ±1°: not settled.
+  d.gyro_drift_rad_per_s = 0.0;
+  for (int k = 0; k < 4; ++k) {
+    d.gyro_error_rad = (k % 2 ? 1.0 : -1.0) * deg;
+    drive_with_flux_valve(d, model, 150.0, 0.5, rng);
+  }
+  EXPECT_FALSE(d.nav.status().gyro_settled);
+  EXPECT_EQ(d.nav.status().mode, GyroMode::settling);
+  EXPECT_EQ(d.nav.status().fusion[static_cast<int>(Fusion::magnetic)].accepted, 0);
+  // Then it holds still for longer than the window: settled, and the magnetic heading is fused.
+  drive_with_flux_valve(d, model, 600.0, 0.5, rng);
+  EXPECT_TRUE(d.nav.status().gyro_settled);
+  EXPECT_EQ(d.nav.status().mode, GyroMode::gyrocompass);
+  EXPECT_GE(d.nav.status().fusion[static_cast<int>(Fusion::magnetic)].accepted, 3);
+}
+
+TEST(Navigator, MapAndBarometerBlendIntoTheHeight) {
+  // A flat 300 m plateau, and a barometer that reads 250 m (a 50 m weather offset).
+  const terrain::ElevationMap map({{"plateau", Grid({-110, 70, 20, 10, 1, 1}, {300.0f})}});
+  Drive d({}, {65 * deg, -100 * deg, 0}, 45 * deg, 10.0, GyroMode::gyrocompass);
+  d.nav = Navigator(d.config, d.truth, 0.0, nullptr, &map);
+  const double p250 = atmosphere::StandardAtmosphere::icao().pressure_pa(250.0);
+  for (int i = 0; i < 4 * 1800; ++i) {
+    d.step();
+    if (i % 4 == 0) d.nav.on_baro(d.t, p250);
+  }
+  const auto& st = d.nav.status().fusion[static_cast<int>(Fusion::map_baro)];
+  EXPECT_GE(st.accepted, 29);
+  EXPECT_FALSE(d.nav.status().no_map);
+  EXPECT_NEAR(d.nav.solution().position.height_m, 300.0, 15.0);
+  EXPECT_NEAR(d.nav.ekf().x()(kBaroHeight) - d.nav.ekf().x()(kMapHeight), 50.0, 1.0);
+  // Off the map there is no map measurement, and the status says so.
+  const terrain::ElevationMap elsewhere({{"far", Grid({0, 10, 1, 1, 1, 1}, {5.0f})}});
+  Drive e({}, {65 * deg, -100 * deg, 0}, 45 * deg, 10.0, GyroMode::gyrocompass);
+  e.nav = Navigator(e.config, e.truth, 0.0, nullptr, &elsewhere);
+  for (int i = 0; i < 4 * 130; ++i) {
+    e.step();
+    if (i % 4 == 0) e.nav.on_baro(e.t, p250);
+  }
+  EXPECT_TRUE(e.nav.status().no_map);
+  EXPECT_EQ(e.nav.status().fusion[static_cast<int>(Fusion::map_baro)].accepted, 0);
+}
+
+TEST(Navigator, OdometerInvalidModeLetsFixesCarryThePosition) {
+  // On drifting ice: the odometer reads nothing while the floe carries the vehicle north at 0.3 m/s.
+  Drive d({}, {80 * deg, 0, 0}, 0.0, 0.0, GyroMode::directional);
+  d.nav.set_odometer_valid(false);
+  EXPECT_TRUE(d.nav.status().odometer_invalid);
+  std::mt19937_64 rng(6);
+  std::normal_distribution<double> n01;
+  const auto& ell = d.config.dr.ellipsoid;
+  double max_error = 0;
+  for (int i = 0; i < 4 * 3600; ++i) {
+    d.truth.lat_rad += 0.3 * 0.25 / ell.meridional_radius_m(d.truth.lat_rad);
+    d.step();
+    if (i % 120 == 119) {
+      const double rn = ell.meridional_radius_m(d.truth.lat_rad);
+      d.nav.on_gnss_position(d.t, d.truth.lat_rad + 5.0 * n01(rng) / rn, d.truth.lon_rad, std::nullopt, 1.0, 1.0);
+      max_error = std::max(max_error, d.position_error_m());
+    }
+  }
+  EXPECT_LT(max_error, 20.0);  // 1 080 m of drift in the hour, followed
+  // Without fixes the uncertainty grows as the walk: σ² += 1 m²/s.
+  const double s0 = d.nav.solution().sigma_north_m;
+  d.nav.on_time(d.t + 900.0);
+  EXPECT_NEAR(d.nav.solution().sigma_north_m * d.nav.solution().sigma_north_m, s0 * s0 + 900.0, 1.0);
+}
+
+TEST(Navigator, SilentSensorsAreReportedStale) {
+  Drive d({}, {65 * deg, -100 * deg, 0}, 45 * deg, 10.0, GyroMode::gyrocompass);
+  d.run(10.0);
+  const auto& sensors = d.nav.status().sensors;
+  EXPECT_FALSE(sensors[static_cast<int>(Sensor::odometer)].stale);
+  EXPECT_FALSE(sensors[static_cast<int>(Sensor::gyro)].stale);
+  EXPECT_TRUE(sensors[static_cast<int>(Sensor::magnetic)].stale);  // never heard
+  EXPECT_FALSE(sensors[static_cast<int>(Sensor::magnetic)].last_s);
+  d.nav.on_time(d.t + 2.0);  // everything falls silent for 2 s
+  EXPECT_TRUE(sensors[static_cast<int>(Sensor::odometer)].stale);
+  EXPECT_TRUE(sensors[static_cast<int>(Sensor::gyro)].stale);
+  EXPECT_NEAR(*sensors[static_cast<int>(Sensor::gyro)].last_s, d.t, 1e-9);
+  d.run(1.0);  // and they come back
+  EXPECT_FALSE(sensors[static_cast<int>(Sensor::gyro)].stale);
 }
 
 }  // namespace
