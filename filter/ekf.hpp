@@ -14,15 +14,17 @@ struct Markov {
   double variance = 0.0;
 };
 
-// Process-noise model of the states (report eq. 28–30). M in the state's unit squared.
+// Process-noise model of the states (report eq. 28–30). M in the state's unit squared. The defaults
+// and where each comes from are in docs/filter-tuning.md; the navigator replaces M1 (map), M3
+// (declination) and M5 (gyrocompass) with their position-dependent values as it goes.
 struct ProcessModel {
-  Markov map_height{3600.0, 50.0 * 50.0};        // x1
-  Markov baro_height{43200.0, 100.0 * 100.0};    // x2
-  Markov mag_heading{3600.0, 0.02 * 0.02};       // x3
-  Markov gyro_drift{36000.0, 4.848e-6 * 4.848e-6};  // x4 (1°/h)
-  Markov gyro_heading{3600.0, 0.0175 * 0.0175};  // x5 in GC mode (1°; the caller scales by 1/cos lat)
-  Markov speed_factor{3600.0, 0.01 * 0.01};      // x6
-  double position_walk_m2_per_s = 0.0;           // white noise on x7, x8 (odometer quantisation, wheel slip)
+  Markov map_height{6000.0, 50.0 * 50.0};            // x1: ~60 km map resolution at 10 m/s
+  Markov baro_height{302400.0, 100.0 * 100.0};       // x2: weather, half a week
+  Markov mag_heading{3600.0, 0.02 * 0.02};           // x3: hourly field variation
+  Markov gyro_drift{36000.0, 4.848e-6 * 4.848e-6};   // x4: 1°/h
+  Markov gyro_heading{3600.0, 0.0175 * 0.0175};      // x5 in GC mode: 1°/cos(lat)
+  Markov speed_factor{3600.0, 0.01 * 0.01};          // x6: ~1 % of distance
+  double position_walk_m2_per_s = 0.0;               // white noise on x7, x8
 };
 
 // The DR motion over the step: odometer speed S (m/s, ≥ 0 or negative in reverse) and DR heading θ

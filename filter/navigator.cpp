@@ -220,6 +220,9 @@ void Navigator::on_magnetic_heading(double t_s, double magnetic_heading_rad) {
     prefilter_.reset();
     return;
   }
+  // Declination error grows as the field weakens: σ = variation / H (report §3.2), at most 90°.
+  const double sigma3 = std::min(config_.field_variation_nt / field.h_nt, geodesy::pi / 2);
+  config_.process.mag_heading.variance = sigma3 * sigma3;
   const double true_magnetic = magnetic_heading_rad + field.declination_deg * geodesy::deg;
   const auto mean = prefilter_.add(true_magnetic, dr_.dr_heading_rad(gyro_heading_rad_));
   if (!mean) return;

@@ -67,12 +67,14 @@ struct NavigatorConfig {
   MagneticNoise magnetic_noise;
   int magnetic_prefilter_samples = 60;
   double min_horizontal_field_nt = 1000.0;  // weaker: magnetic heading is not used (deweighted)
+  // Temporal field variation (1σ, nT): the declination's Markov part x3 has M3 = (this / H)².
+  double field_variation_nt = 100.0;
   double decimal_year = 2026.0;             // for the magnetic model; set_decimal_year updates it
 
   // Height (z1, z2).
   atmosphere::StandardAtmosphere atmosphere = atmosphere::StandardAtmosphere::icao();
   double map_baro_interval_s = 60.0;
-  double map_baro_white_sigma_m = 15.0;
+  double map_baro_white_sigma_m = 20.0;  // baro transducer ≈ 15 m, map quantisation 50/√12 m
   double gnss_sigma_per_vdop_m = 8.0;
 
   // Drift (z4): stationary in DG mode for this long gives one measurement.

@@ -93,8 +93,8 @@ TEST(ProcessNoise, IsEquation29AndReachesTheSteadyStateVariance) {
   EXPECT_DOUBLE_EQ(q(kMapHeight), m.map_height.variance * (1 - std::exp(-120.0 / m.map_height.tau_s)));
   EXPECT_DOUBLE_EQ(q(kGyroDrift), 0.0);
   EXPECT_GT(q(kGyroHeading), 0.0);
-  // Propagate from zero uncertainty for ten correlation times: P → M.
-  for (int i = 0; i < 600; ++i) f.predict(60.0, {0.0, 0.0}, m);
+  // Propagate from zero uncertainty for twelve map correlation times (20 h): P → M.
+  for (int i = 0; i < 1200; ++i) f.predict(60.0, {0.0, 0.0}, m);
   EXPECT_NEAR(f.P()(kMapHeight, kMapHeight), m.map_height.variance, 1e-6 * m.map_height.variance);
   EXPECT_NEAR(f.P()(kSpeedFactor, kSpeedFactor), m.speed_factor.variance, 1e-6 * m.speed_factor.variance);
   EXPECT_NEAR(f.P()(kGyroHeading, kGyroHeading), m.gyro_heading.variance, 1e-6 * m.gyro_heading.variance);
