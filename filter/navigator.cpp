@@ -116,6 +116,11 @@ void Navigator::predict_to(double t_s, double distance_m, double heading_rad) {
   now_s_ = t_s;
   // PHI's S·dt is the distance the DR solution moved over the prediction interval.
   ekf_.predict(dt, {distance_m / dt, heading_rad}, process_model());
+  travelled_north_m_ += distance_m * std::cos(heading_rad);
+  travelled_east_m_ += distance_m * std::sin(heading_rad);
+  history_.push_back({t_s, travelled_north_m_, travelled_east_m_, speed_mps_, heading_rad, aiding(),
+                      ekf_.x()(kMapHeight)});
+  while (!history_.empty() && t_s - history_.front().t_s > config_.transit_max_age_s) history_.pop_front();
   if (status_.odometer_invalid) ekf_.add_position_noise(config_.odometer_invalid_walk_m2_per_s * dt);
   update_mode();
   if (ekf_.mode() == GyroMode::directional && t_s - last_dg_reset_s_ >= config_.dg_reset_interval_s) {
@@ -288,29 +293,47 @@ void Navigator::on_gnss_velocity(double t_s, double vn_mps, double ve_mps) {
 void Navigator::on_transit_fix(double t_s, double lat_rad, double lon_rad, double max_elevation_rad,
                                transit::Direction direction, transit::Side side,
                                std::optional<double> static_sigma_m) {
-  (void)t_s;
+  FusionStatus& st = status_.fusion[static_cast<std::size_t>(Fusion::transit)];
+  // What the filter knew and supplied at closest approach (now, if it is no older than the last step).
+  Past then{now_s_, travelled_north_m_, travelled_east_m_, speed_mps_,
+            dr_.dr_heading_rad(gyro_heading_rad_), aiding(), ekf_.x()(kMapHeight)};
+  if (t_s < now_s_) {
+    const auto later = std::lower_bound(history_.begin(), history_.end(), t_s,
+                                        [](const Past& p, double t) { return p.t_s < t; });
+    if (history_.empty() || t_s < history_.front().t_s || later == history_.end()) {
+      ++st.rejected;  // older than the history: the DR solution of that time is gone
+      return;
+    }
+    then = *later;
+  }
   transit::TransitPass pass;
-  pass.fix = {lat_rad, lon_rad, height_msl_m_};
+  pass.fix = {lat_rad, lon_rad, then.aiding.height_msl_m};
   pass.max_elevation_rad = max_elevation_rad;
   pass.direction = direction;
   pass.side = side;
-  FusionStatus& st = status_.fusion[static_cast<int>(Fusion::transit)];
   const auto geometry = transit::reconstruct_pass(pass, config_.transit_model);
-  const Aiding supplied = aiding();
   const auto sens = geometry.usable()
-                        ? transit::sensitivity(geometry, {supplied.vn_mps, supplied.ve_mps, 0.0})
+                        ? transit::sensitivity(geometry, {then.aiding.vn_mps, then.aiding.ve_mps, 0.0})
                         : transit::TransitSensitivity{};
   if (!geometry.usable() || !sens.ok()) {
     ++st.rejected;
     return;
   }
+  // The DR displacement since closest approach, excluding the filter's corrections.
+  const double dn = travelled_north_m_ - then.north_m;
+  const double de = travelled_east_m_ - then.east_m;
   const auto& p = dr_.position();
-  const double north = (lat_rad - p.lat_rad) * local_north_m(p.lat_rad);
-  const double east = geodesy::wrap_lon_rad(lon_rad - p.lon_rad) * local_east_m(p.lat_rad);
-  const auto m = transit_fix(north, east, transit::filter_rows(sens), speed_mps_,
-                             dr_.dr_heading_rad(gyro_heading_rad_),
-                             static_sigma_m.value_or(config_.transit_static_sigma_m),
-                             ekf_.x()(kMapHeight));
+  // Fix − DR of that time = fix − (DR now − displacement).
+  const double north = (lat_rad - p.lat_rad) * local_north_m(p.lat_rad) + dn;
+  const double east = geodesy::wrap_lon_rad(lon_rad - p.lon_rad) * local_east_m(p.lat_rad) + de;
+  auto m = transit_fix(north, east, transit::filter_rows(sens), then.speed_mps, then.heading_rad,
+                       static_sigma_m.value_or(config_.transit_static_sigma_m), then.x1_m);
+  // x7(then) = x7(now) − ∫(true − DR velocity): the heading and scale errors' work since then,
+  // −(−Σ S dt sin θ)·x5 and −(Σ S dt cos θ)·x6 north; likewise east.
+  m.north.h(kGyroHeading) += de;
+  m.north.h(kSpeedFactor) -= dn;
+  m.east.h(kGyroHeading) -= dn;
+  m.east.h(kSpeedFactor) -= de;
   apply(Fusion::transit, {m.north, m.east});
 }
 

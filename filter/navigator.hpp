@@ -10,6 +10,7 @@
 #pragma once
 
 #include <array>
+#include <deque>
 #include <initializer_list>
 #include <optional>
 #include <string>
@@ -86,6 +87,7 @@ struct NavigatorConfig {
   double gnss_velocity_sigma_mps = 0.1;
   double transit_static_sigma_m = 50.0;
   transit::TransitModel transit_model;
+  double transit_max_age_s = 1800.0;  // how far back a fix's closest approach may lie
 
   // χ² gate per measurement type, in sigmas (≤ 0: no gate).
   std::array<double, kFusionTypes> gate_sigma{5, 5, 5, 5, 5, 5, 5};
@@ -145,7 +147,11 @@ class Navigator {
   void on_gnss_position(double t_s, double lat_rad, double lon_rad, std::optional<double> height_msl_m,
                         double hdop, double vdop);
   void on_gnss_velocity(double t_s, double vn_mps, double ve_mps);
-  // A Transit-type fix at closest approach (taken now), with the pass description of $PPLTF.
+  // A Transit-type fix with the pass description of $PPLTF. t_s is the time of closest approach, which
+  // is in the past when the receiver reports it: the navigator compares the fix with the DR solution of
+  // that time (carried forward by the DR displacement since, whose own heading and scale error enter the
+  // H row) and builds the sensitivity from the velocity and height it supplied then. A fix older than
+  // transit_max_age_s is rejected.
   void on_transit_fix(double t_s, double lat_rad, double lon_rad, double max_elevation_rad,
                       transit::Direction direction, transit::Side side,
                       std::optional<double> static_sigma_m = std::nullopt);
@@ -200,6 +206,15 @@ class Navigator {
   double last_dg_reset_s_;
   std::optional<double> stationary_since_s_;
   double stationary_gyro_rad_ = 0;
+  // What the filter did at each prediction, for fixes that refer to the past: the DR displacement
+  // (Σ S·dt·cos θ, Σ S·dt·sin θ, m) up to then, the DR speed and heading, and what was supplied.
+  struct Past {
+    double t_s, north_m, east_m, speed_mps, heading_rad;
+    Aiding aiding;
+    double x1_m;
+  };
+  std::deque<Past> history_;
+  double travelled_north_m_ = 0, travelled_east_m_ = 0;
   struct HeadingSample {
     double t_s, heading_rad;
   };

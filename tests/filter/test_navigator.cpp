@@ -65,41 +65,70 @@ TEST(Navigator, StationaryDirectionalGyroMeasuresItsDrift) {
   EXPECT_NEAR(d.nav.ekf().x()(kGyroDrift), -d.gyro_drift_rad_per_s, 0.1 * d.gyro_drift_rad_per_s);
 }
 
-TEST(Navigator, ATransitFixTakenWhileMovingCorrectsHeadingInDirectionalGyroMode) {
-  Drive d({}, {65 * deg, -100 * deg, 0}, 45 * deg, 10.0, GyroMode::directional);
-  d.gyro_error_rad = 3.0 * deg;
-  d.config.initial_heading_sigma_rad = 4.0 * deg;
-  d.nav = Navigator(d.config, d.truth, 0.0, nullptr, nullptr);
-  d.run(2400.0);
-  const double before = d.heading_error_deg();
-  ASSERT_NEAR(std::abs(before), 3.0, 0.01);
-
-  // The receiver, told the filter's velocity and height, solves the pass; its fix carries the error of
-  // that supplied velocity.
+// The fix a receiver reports for a pass whose closest approach is at `truth`, told `supplied`: its
+// error is that of the supplied velocity and height.
+std::pair<double, double> receiver_fix(const Drive& d, const geodesy::Position& truth,
+                                       const Navigator::Aiding& supplied) {
   transit::TransitPass pass;
-  pass.fix = {d.truth.lat_rad, d.truth.lon_rad, 0.0};
+  pass.fix = {truth.lat_rad, truth.lon_rad, 0.0};
   pass.max_elevation_rad = 40 * deg;
   const auto g = transit::reconstruct_pass(pass);
-  ASSERT_TRUE(g.usable());
+  EXPECT_TRUE(g.usable());
   transit::ReceiverTrack track;
   track.vn_mps = d.speed_mps * std::cos(d.heading_rad);
   track.ve_mps = d.speed_mps * std::sin(d.heading_rad);
   const auto counts = transit::simulate_counts(g, track, 0.0);
-  const auto supplied = d.nav.aiding();
   const auto fix = transit::solve_fix(g, counts, supplied.height_msl_m, supplied.vn_mps, supplied.ve_mps);
-  ASSERT_TRUE(fix.converged());
+  EXPECT_TRUE(fix.converged());
   const auto& ell = d.config.dr.ellipsoid;
-  const double lat = d.truth.lat_rad + fix.north_m / ell.meridional_radius_m(d.truth.lat_rad);
-  const double lon = d.truth.lon_rad + fix.east_m / (ell.prime_vertical_radius_m(d.truth.lat_rad) *
-                                                     std::cos(d.truth.lat_rad));
+  return {truth.lat_rad + fix.north_m / ell.meridional_radius_m(truth.lat_rad),
+          truth.lon_rad + fix.east_m / (ell.prime_vertical_radius_m(truth.lat_rad) * std::cos(truth.lat_rad))};
+}
+
+Drive dg_drive_with_heading_error() {
+  NavigatorConfig c;
+  c.initial_heading_sigma_rad = 4.0 * deg;
+  Drive d(c, {65 * deg, -100 * deg, 0}, 45 * deg, 10.0, GyroMode::directional);
+  d.gyro_error_rad = 3.0 * deg;
+  return d;
+}
+
+TEST(Navigator, ATransitFixTakenWhileMovingCorrectsHeadingInDirectionalGyroMode) {
+  Drive d = dg_drive_with_heading_error();
+  d.run(2400.0);
+  const double before = d.heading_error_deg();
+  ASSERT_NEAR(std::abs(before), 3.0, 0.01);
   const double position_before = d.position_error_m();
+  const auto [lat, lon] = receiver_fix(d, d.truth, d.nav.aiding());
   d.nav.on_transit_fix(d.t, lat, lon, 40 * deg, transit::Direction::northbound, transit::Side::east);
   const auto& st = d.nav.status().fusion[static_cast<int>(Fusion::transit)];
   EXPECT_EQ(st.accepted, 2);
-  std::printf("heading error %.3f -> %.3f deg, position error %.1f -> %.1f m\n", before, d.heading_error_deg(), position_before, d.position_error_m());
+  std::printf("heading error %.3f -> %.3f deg, position error %.1f -> %.1f m\n", before,
+              d.heading_error_deg(), position_before, d.position_error_m());
   // Measured: 3.0° → 0.03° and 1 253 m → 19 m from this one fix.
   EXPECT_LT(std::abs(d.heading_error_deg()), 0.3) << d.heading_error_deg();
   EXPECT_LT(d.position_error_m(), 100.0);
+}
+
+// The receiver reports the fix ten minutes after closest approach; meanwhile the vehicle drove 6 km.
+TEST(Navigator, ADelayedTransitFixIsComparedWithTheDrSolutionOfItsTime) {
+  Drive d = dg_drive_with_heading_error();
+  d.run(2400.0);
+  const double t_ca = d.t;
+  const auto truth_ca = d.truth;
+  const auto supplied = d.nav.aiding();
+  d.run(600.0);
+  const auto [lat, lon] = receiver_fix(d, truth_ca, supplied);
+  const double position_before = d.position_error_m();
+  d.nav.on_transit_fix(t_ca, lat, lon, 40 * deg, transit::Direction::northbound, transit::Side::east);
+  EXPECT_EQ(d.nav.status().fusion[static_cast<int>(Fusion::transit)].accepted, 2);
+  std::printf("delayed fix: heading error -> %.3f deg, position error %.1f -> %.1f m\n",
+              d.heading_error_deg(), position_before, d.position_error_m());
+  EXPECT_LT(std::abs(d.heading_error_deg()), 0.3) << d.heading_error_deg();
+  EXPECT_LT(d.position_error_m(), 100.0);
+  // A fix older than the history the navigator keeps is refused, not compared with the wrong place.
+  d.nav.on_transit_fix(d.t - 2000.0, lat, lon, 40 * deg, transit::Direction::northbound, transit::Side::east);
+  EXPECT_EQ(d.nav.status().fusion[static_cast<int>(Fusion::transit)].rejected, 1);
 }
 
 TEST(Navigator, FallsBackToDirectionalGyroAboveTheConfiguredLatitude) {
