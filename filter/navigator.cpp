@@ -266,19 +266,25 @@ void Navigator::on_baro(double t_s, double pressure_pa) {
 
 void Navigator::on_gnss_position(double t_s, double lat_rad, double lon_rad,
                                  std::optional<double> height_msl_m, double hdop, double vdop) {
+  on_gnss_position(t_s, lat_rad, lon_rad, height_msl_m,
+                   GnssSigma{hdop * config_.gnss_sigma_per_hdop_m, hdop * config_.gnss_sigma_per_hdop_m,
+                             vdop * config_.gnss_sigma_per_vdop_m});
+}
+
+void Navigator::on_gnss_position(double t_s, double lat_rad, double lon_rad,
+                                 std::optional<double> height_msl_m, const GnssSigma& sigma) {
   heard(Sensor::gnss, t_s);
   const auto& p = dr_.position();
   const double north = (lat_rad - p.lat_rad) * local_north_m(p.lat_rad);
   const double east = geodesy::wrap_lon_rad(lon_rad - p.lon_rad) * local_east_m(p.lat_rad);
-  const double sigma = hdop * config_.gnss_sigma_per_hdop_m;
-  const auto m = gnss_position(north, east, sigma, sigma);
+  const auto m = gnss_position(north, east, sigma.north_m, sigma.east_m);
   apply(Fusion::gnss_position, {m.north, m.east});
   if (height_msl_m && map_ != nullptr) {
     const auto map = map_->height(lat_rad / geodesy::deg, lon_rad / geodesy::deg);
     if (map) {
-      apply(Fusion::map_gnss_height, {map_minus_gnss_height(map->height_msl_m, *height_msl_m, vdop,
-                                                           config_.gnss_sigma_per_vdop_m,
-                                                           config_.map_baro_white_sigma_m)});
+      // z2's noise as a DOP-scaled one with unit DOP: the receiver's vertical σ itself.
+      apply(Fusion::map_gnss_height, {map_minus_gnss_height(map->height_msl_m, *height_msl_m, 1.0,
+                                                            sigma.up_m, config_.map_baro_white_sigma_m)});
     }
   }
 }

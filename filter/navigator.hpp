@@ -146,6 +146,12 @@ class Navigator {
   // GNSS position: height above mean sea level; HDOP/VDOP (or pass σ/DOP-scale 1 with GST's σ).
   void on_gnss_position(double t_s, double lat_rad, double lon_rad, std::optional<double> height_msl_m,
                         double hdop, double vdop);
+  // The same with the receiver's own 1σ (NMEA GST) instead of DOP scaling.
+  struct GnssSigma {
+    double north_m = 0, east_m = 0, up_m = 0;
+  };
+  void on_gnss_position(double t_s, double lat_rad, double lon_rad, std::optional<double> height_msl_m,
+                        const GnssSigma& sigma);
   void on_gnss_velocity(double t_s, double vn_mps, double ve_mps);
   // A Transit-type fix with the pass description of $PPLTF. t_s is the time of closest approach, which
   // is in the past when the receiver reports it: the navigator compares the fix with the DR solution of

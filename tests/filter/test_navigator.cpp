@@ -155,6 +155,22 @@ TEST(Navigator, DirectionalGyroResetFoldsHeadingIntoTheAdjustmentHourly) {
   EXPECT_LT(std::abs(d.heading_error_deg()), 0.2);
 }
 
+TEST(Navigator, GnssSigmaFromGstWeighsTheFix) {
+  // A tight (GST 1 m) fix pulls the solution almost all the way; a loose (GST 100 m) one barely.
+  for (const double sigma : {1.0, 100.0}) {
+    Drive d({}, {65 * deg, -100 * deg, 0}, 45 * deg, 10.0, GyroMode::gyrocompass);
+    d.run(60.0);
+    const double rn = d.config.dr.ellipsoid.meridional_radius_m(d.truth.lat_rad);
+    const double offset_m = 80.0;  // the DR solution is 80 m south of where the receiver says
+    const auto before = d.nav.solution().position;
+    d.nav.on_gnss_position(d.t, before.lat_rad + offset_m / rn, before.lon_rad, std::nullopt,
+                           Navigator::GnssSigma{sigma, sigma, 2 * sigma});
+    const double moved = (d.nav.solution().position.lat_rad - before.lat_rad) * rn;
+    const double p0 = 100.0 * 100.0;  // the initial position variance, barely grown in a minute
+    EXPECT_NEAR(moved / offset_m, p0 / (p0 + sigma * sigma), 0.05) << sigma;
+  }
+}
+
 TEST(Navigator, GatedOutlierIsCountedAndIgnored) {
   Drive d({}, {65 * deg, -100 * deg, 0}, 45 * deg, 10.0, GyroMode::gyrocompass);
   d.run(60.0);
