@@ -63,7 +63,7 @@ void BM_UpdateGnssVelocity(benchmark::State& s) { run_update(s, [] { return gnss
 void BM_UpdateTransit(benchmark::State& s) {
   run_update(s, [] {
     const plans::transit::TransitRows rows{0.48, 1.39, -250, 220, -860, 245};
-    return transit_fix(120, -300, rows, 10, 0.8, 50, 0).north;
+    return transit_fix(120, -300, rows, 10, 0.8, 50).north;
   });
 }
 BENCHMARK(BM_UpdateMapMinusBaro);
@@ -78,7 +78,7 @@ BENCHMARK(BM_UpdateTransit);
 // comparison (docs: the filter uses Joseph).
 void BM_UpdateTransitStandardForm(benchmark::State& state) {
   const plans::transit::TransitRows rows{0.48, 1.39, -250, 220, -860, 245};
-  const auto m = transit_fix(120, -300, rows, 10, 0.8, 50, 0).north;
+  const auto m = transit_fix(120, -300, rows, 10, 0.8, 50).north;
   const StateMatrix p0 = initial_p();
   for (auto _ : state) {
     StateMatrix p = p0;

@@ -85,16 +85,17 @@ ScalarMeasurement stationary_drift(double then_rad, double now_rad, double dt_s,
 
 TransitMeasurement transit_fix(double north_m, double east_m, const transit::TransitRows& rows,
                                double speed_mps, double heading_rad, double static_sigma_m,
-                               double supplied_x1_m) {
+                               const SuppliedEstimate& supplied) {
   const auto g = velocity_jacobian(speed_mps, heading_rad);
   const double h55 = rows.h11 * g.n5 + rows.h12 * g.e5;
   const double h56 = rows.h11 * g.n6 + rows.h12 * g.e6;
   const double h65 = rows.h21 * g.n5 + rows.h22 * g.e5;
   const double h66 = rows.h21 * g.n6 + rows.h22 * g.e6;
   const double r = static_sigma_m * static_sigma_m;
-  return {scalar(north_m + rows.h51 * supplied_x1_m,
+  const auto& e = supplied;
+  return {scalar(north_m + rows.h51 * e.x1_m + h55 * e.x5_rad + h56 * e.x6,
                  {{kMapHeight, rows.h51}, {kGyroHeading, h55}, {kSpeedFactor, h56}, {kNorth, 1.0}}, r),
-          scalar(east_m + rows.h61 * supplied_x1_m,
+          scalar(east_m + rows.h61 * e.x1_m + h65 * e.x5_rad + h66 * e.x6,
                  {{kMapHeight, rows.h61}, {kGyroHeading, h65}, {kSpeedFactor, h66}, {kEast, 1.0}}, r)};
 }
 

@@ -74,14 +74,18 @@ ScalarMeasurement stationary_drift(double gyro_heading_then_rad, double gyro_hea
 // the supplied velocity (TrueMotion{S cos θ, S sin θ}: the sensitivity depends on the motion itself,
 // by about 1 % at 10 m/s, a first-order error if ignored — tested); S, θ the DR speed and heading
 // supplied to the receiver during the pass; static_sigma_m the fix's static 1σ (≈50 m dual channel).
-// supplied_x1: the filter's estimate of x1 when the height was supplied (the supplied height is
-// map + x̂1, so the fix's height error is x̂1 − x1): z is shifted by H51·x̂1 to stay linear in x.
+// supplied: the filter's estimates when it supplied the height and velocity. The supplied height is
+// map + x̂1 and the supplied velocity the DR velocity corrected by x̂5, x̂6, so the fix's error is
+// that of (x − x̂): z is shifted by H51·x̂1 + H55·x̂5 + H56·x̂6 (north; likewise east) to stay linear in x.
+struct SuppliedEstimate {
+  double x1_m = 0, x5_rad = 0, x6 = 0;
+};
 struct TransitMeasurement {
   ScalarMeasurement north, east;
 };
 TransitMeasurement transit_fix(double north_m, double east_m, const transit::TransitRows& rows,
                                double speed_mps, double heading_rad, double static_sigma_m,
-                               double supplied_x1_m);
+                               const SuppliedEstimate& supplied = {});
 
 // z7, z8: GNSS position − DR position, metres north and east = x7, x8. sigma_north_m/east_m: 1σ
 // (HDOP × the receiver's sigma per unit DOP, or GST's σ).

@@ -119,7 +119,7 @@ void Navigator::predict_to(double t_s, double distance_m, double heading_rad) {
   travelled_north_m_ += distance_m * std::cos(heading_rad);
   travelled_east_m_ += distance_m * std::sin(heading_rad);
   history_.push_back({t_s, travelled_north_m_, travelled_east_m_, speed_mps_, heading_rad, aiding(),
-                      ekf_.x()(kMapHeight)});
+                      supplied_estimate(), heading_folded_rad_});
   while (!history_.empty() && t_s - history_.front().t_s > config_.transit_max_age_s) history_.pop_front();
   if (status_.odometer_invalid) ekf_.add_position_noise(config_.odometer_invalid_walk_m2_per_s * dt);
   update_mode();
@@ -129,8 +129,24 @@ void Navigator::predict_to(double t_s, double distance_m, double heading_rad) {
   refresh_staleness();
 }
 
+void Navigator::update_speed(double t_s, double dt_s, double distance_m) {
+  speed_window_.push_back({t_s, dt_s, distance_m});
+  while (speed_window_.front().t_s <= t_s - config_.speed_window_s) speed_window_.pop_front();
+  double distance = 0, span = 0;
+  for (const auto& step : speed_window_) {
+    distance += step.distance_m;
+    span += step.dt_s;
+  }
+  speed_mps_ = span > 0 ? distance / span : 0.0;
+}
+
+SuppliedEstimate Navigator::supplied_estimate() const {
+  return {ekf_.x()(kMapHeight), ekf_.x()(kGyroHeading), ekf_.x()(kSpeedFactor)};
+}
+
 void Navigator::on_time(double t_s) {
   speed_mps_ = 0.0;
+  speed_window_.clear();
   stationary_since_s_.reset();
   predict_to(t_s, 0.0, dr_.dr_heading_rad(gyro_heading_rad_));
 }
@@ -187,7 +203,7 @@ DrStepResult Navigator::on_odometer(double t_s, const OdometerReading& reading,
   const DrStepResult r = dr_.on_odometer(reading, gyro_heading_rad_, pitch_rad);
   if (t_s <= now_s_) return r;
   const bool moved = r.outcome == DrOutcome::integrated;
-  speed_mps_ = moved ? r.speed_mps : 0.0;
+  update_speed(t_s, t_s - now_s_, moved ? r.distance_m : 0.0);
   predict_to(t_s, moved ? r.distance_m : 0.0, r.heading_rad);
 
   // z4: stationary in DG mode, successive gyro headings measure the drift.
@@ -291,8 +307,9 @@ void Navigator::on_gnss_position(double t_s, double lat_rad, double lon_rad,
 
 void Navigator::on_gnss_velocity(double t_s, double vn_mps, double ve_mps) {
   heard(Sensor::gnss, t_s);
-  const auto m = gnss_velocity(vn_mps, ve_mps, speed_mps_, dr_.dr_heading_rad(gyro_heading_rad_),
-                               config_.gnss_velocity_sigma_mps);
+  const double q = dr_.metres_per_pulse() / config_.speed_window_s;
+  const double sigma = std::sqrt(config_.gnss_velocity_sigma_mps * config_.gnss_velocity_sigma_mps + q * q / 6.0);
+  const auto m = gnss_velocity(vn_mps, ve_mps, speed_mps_, dr_.dr_heading_rad(gyro_heading_rad_), sigma);
   apply(Fusion::gnss_velocity, {m.north, m.east});
 }
 
@@ -302,7 +319,7 @@ void Navigator::on_transit_fix(double t_s, double lat_rad, double lon_rad, doubl
   FusionStatus& st = status_.fusion[static_cast<std::size_t>(Fusion::transit)];
   // What the filter knew and supplied at closest approach (now, if it is no older than the last step).
   Past then{now_s_, travelled_north_m_, travelled_east_m_, speed_mps_,
-            dr_.dr_heading_rad(gyro_heading_rad_), aiding(), ekf_.x()(kMapHeight)};
+            dr_.dr_heading_rad(gyro_heading_rad_), aiding(), supplied_estimate(), heading_folded_rad_};
   if (t_s < now_s_) {
     const auto later = std::lower_bound(history_.begin(), history_.end(), t_s,
                                         [](const Past& p, double t) { return p.t_s < t; });
@@ -332,8 +349,11 @@ void Navigator::on_transit_fix(double t_s, double lat_rad, double lon_rad, doubl
   // Fix − DR of that time = fix − (DR now − displacement).
   const double north = (lat_rad - p.lat_rad) * local_north_m(p.lat_rad) + dn;
   const double east = geodesy::wrap_lon_rad(lon_rad - p.lon_rad) * local_east_m(p.lat_rad) + de;
+  // A DG reset since then moved x̂5 into the heading adjustment: x5 now = x5 then − what was folded.
+  SuppliedEstimate supplied = then.estimate;
+  supplied.x5_rad -= heading_folded_rad_ - then.heading_folded_rad;
   auto m = transit_fix(north, east, transit::filter_rows(sens), then.speed_mps, then.heading_rad,
-                       static_sigma_m.value_or(config_.transit_static_sigma_m), then.x1_m);
+                       static_sigma_m.value_or(config_.transit_static_sigma_m), supplied);
   // x7(then) = x7(now) − ∫(true − DR velocity): the heading and scale errors' work since then,
   // −(−Σ S dt sin θ)·x5 and −(Σ S dt cos θ)·x6 north; likewise east.
   m.north.h(kGyroHeading) += de;
@@ -367,7 +387,9 @@ void Navigator::feed_back() {
 }
 
 void Navigator::dg_reset() {
-  dr_.correct_heading(ekf_.take(kGyroHeading));
+  const double folded = ekf_.take(kGyroHeading);
+  dr_.correct_heading(folded);
+  heading_folded_rad_ += folded;
   last_dg_reset_s_ = now_s_;
   ++status_.dg_resets;
 }

@@ -85,6 +85,10 @@ struct NavigatorConfig {
   // GNSS (z7–z10) and Transit (z5, z6).
   double gnss_sigma_per_hdop_m = 5.0;
   double gnss_velocity_sigma_mps = 0.1;
+  // The DR speed in velocity measurements and in the aiding is the distance over this window, not over
+  // one odometer interval: one TRIO pulse in 0.25 s is 0.84 m/s. The remaining quantisation,
+  // (metres per pulse / window)²/6, is added to the velocity measurements' noise.
+  double speed_window_s = 2.0;
   double transit_static_sigma_m = 50.0;
   transit::TransitModel transit_model;
   double transit_max_age_s = 1800.0;  // how far back a fix's closest approach may lie
@@ -193,6 +197,8 @@ class Navigator {
   void refresh_staleness();
   void monitor_settling(double t_s, double heading_rad);
   bool heading_fusion_allowed() const;
+  void update_speed(double t_s, double dt_s, double distance_m);
+  SuppliedEstimate supplied_estimate() const;
 
   NavigatorConfig config_;
   const geomag::MagneticModel* model_;
@@ -206,7 +212,11 @@ class Navigator {
   double gyro_heading_rad_ = 0;
   GyroMode unit_mode_;
   bool gyro_valid_ = false;
-  double speed_mps_ = 0;      // last DR speed S
+  double speed_mps_ = 0;      // DR speed S over the speed window
+  struct Travel {
+    double t_s, dt_s, distance_m;  // an odometer step ending at t_s
+  };
+  std::deque<Travel> speed_window_;  // the odometer steps inside the speed window
   double height_msl_m_ = 0;   // best height: map + x̂1 when the map answers, else baro + x̂2
   double last_map_baro_s_;
   double last_dg_reset_s_;
@@ -217,8 +227,10 @@ class Navigator {
   struct Past {
     double t_s, north_m, east_m, speed_mps, heading_rad;
     Aiding aiding;
-    double x1_m;
+    SuppliedEstimate estimate;
+    double heading_folded_rad;  // Σ of x̂5 folded into the adjustment by DG resets up to then
   };
+  double heading_folded_rad_ = 0;
   std::deque<Past> history_;
   double travelled_north_m_ = 0, travelled_east_m_ = 0;
   struct HeadingSample {

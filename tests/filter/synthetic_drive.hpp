@@ -2,9 +2,11 @@
 // errors, fed to a Navigator at 4 Hz.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <functional>
+#include <random>
 
 #include "filter/gridref.hpp"
 #include "filter/navigator.hpp"
@@ -13,6 +15,45 @@ namespace plans::nav::synthetic {
 
 using geodesy::deg;
 using geodesy::pi;
+
+// Seeded standard-normal deviates that are the same with every standard library (the algorithm of
+// std::normal_distribution is implementation-defined; mt19937_64's sequence is not): Box–Muller on
+// 53-bit uniforms in (0, 1). Needed wherever a test compares against committed numbers.
+class Gaussian {
+ public:
+  explicit Gaussian(std::uint64_t seed) : rng_(seed) {}
+  double operator()() {
+    if (have_spare_) {
+      have_spare_ = false;
+      return spare_;
+    }
+    const double r = std::sqrt(-2.0 * std::log(uniform()));
+    const double a = 2.0 * pi * uniform();
+    spare_ = r * std::sin(a);
+    have_spare_ = true;
+    return r * std::cos(a);
+  }
+  double uniform() { return (static_cast<double>(rng_() >> 11) + 0.5) * 0x1.0p-53; }  // (0, 1)
+
+ private:
+  std::mt19937_64 rng_;
+  double spare_ = 0;
+  bool have_spare_ = false;
+};
+
+// A first-order Gauss–Markov process sampled exactly at its steps, in the filter's own discretisation
+// (ekf.hpp, report eq. 29): x ← e^{−dt/τ}·x + w, var(w) = M·(1 − e^{−2dt/τ}). Start it with a draw
+// from the filter's initial σ so that truth and model have the same statistics.
+struct GaussMarkov {
+  double tau_s = 3600.0;
+  double x = 0;
+  // One step of dt_s with steady-state variance m (which may change along the drive, e.g. 1/cos lat).
+  double step(double dt_s, double m, Gaussian& n01) {
+    const double decay = std::exp(-dt_s / tau_s);
+    x = decay * x + std::sqrt(m * (1.0 - decay * decay)) * n01();
+    return x;
+  }
+};
 
 // A vehicle driving a constant true heading and speed, with an odometer of known scale error and a gyro
 // of known heading error and drift; it feeds a Navigator at 4 Hz.
@@ -67,6 +108,59 @@ struct Drive {
     const auto s = nav.solution().position;
     return gridref::geodesic_inverse(truth.lat_rad / deg, truth.lon_rad / deg, s.lat_rad / deg,
                                      s.lon_rad / deg).distance_m;
+  }
+};
+
+// Random gyro and odometer errors drawn from the navigator's own initial covariance and process model
+// (NavigatorConfig, ekf.hpp), for Monte Carlo consistency tests. Call before_step() before every
+// Drive::step(): it sets gyro_error_rad and odometer_over_read for that step.
+//  - GC mode: x5 is the Gauss–Markov gyrocompass error, τ = T5, M5 = (gyrocompass_error/cos lat)²
+//    (the navigator's scaling, same 0.05 floor on cos lat), starting from N(0, initial_heading²).
+//  - DG mode: x4 is Gauss–Markov (T4, M4) from N(0, initial_drift²) and x5 integrates it with the
+//    filter's PHI54 = T4(1 − e^{−dt/T4}), from N(0, initial_heading²); no heading white noise.
+//  - Odometer: x6, the error of the odometer scale the navigator is using NOW (nominal at the start,
+//    then corrected by every fed-back x̂6), is Gauss–Markov (T6, M6) from N(0, initial_scale²): the
+//    process the closed-loop filter models. (A raw odometer error that is Markov about the nominal
+//    scale is not that process once x̂6 has been folded in: the corrected scale's error then no longer
+//    decays to zero.)
+struct RandomErrors {
+  GyroMode mode;
+  double dg_drift_rad_per_s = 0;  // x4 (DG)
+  GaussMarkov gc_heading;         // x5 (GC)
+  double dg_heading_rad = 0;      // x5 (DG), relative to the raw gyro
+  double speed_factor = 0;        // x6 at the start
+
+  RandomErrors(const NavigatorConfig& c, GyroMode m, Gaussian& n01)
+      : mode(m),
+        dg_drift_rad_per_s(c.initial_drift_sigma_rad_per_s * n01()),
+        gc_heading{c.process.gyro_heading.tau_s, c.initial_heading_sigma_rad * n01()},
+        dg_heading_rad(gc_heading.x),
+        speed_factor(c.initial_scale_sigma * n01()) {}
+
+  // Sets the Drive's errors for t = 0 (call once, before the first before_step()).
+  void start(Drive& d) const {
+    d.gyro_error_rad = gc_heading.x;
+    d.odometer_over_read = 1.0 / (1.0 + speed_factor) - 1.0;
+  }
+
+  void before_step(Drive& d, Gaussian& n01) {
+    const double dt = 0.25;
+    const auto& c = d.config;
+    if (mode == GyroMode::directional) {
+      const double t4 = c.process.gyro_drift.tau_s;
+      dg_heading_rad += t4 * (1.0 - std::exp(-dt / t4)) * dg_drift_rad_per_s;
+      GaussMarkov drift{t4, dg_drift_rad_per_s};
+      dg_drift_rad_per_s = drift.step(dt, c.process.gyro_drift.variance, n01);
+      d.gyro_error_rad = dg_heading_rad;
+    } else {
+      const double s5 = c.gyrocompass_error_rad / std::max(std::cos(d.truth.lat_rad), 0.05);
+      d.gyro_error_rad = gc_heading.step(dt, s5 * s5, n01);
+    }
+    // The navigator's current scale relative to nominal, and x6 = (true − odometer)/odometer with it.
+    const double corrected = d.nav.dead_reckoner().metres_per_pulse() / c.dr.metres_per_pulse;
+    GaussMarkov x6{c.process.speed_factor.tau_s, 1.0 / ((1.0 + d.odometer_over_read) * corrected) - 1.0};
+    x6.step(dt, c.process.speed_factor.variance, n01);
+    d.odometer_over_read = 1.0 / ((1.0 + x6.x) * corrected) - 1.0;
   }
 };
 

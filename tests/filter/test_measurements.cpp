@@ -164,7 +164,8 @@ TEST(TransitMeasurement, RowsPredictASolvedFixTakenWhileMoving) {
   x0(kEast) = -80.0;
 
   // Transit − DR as the receiver would report it, and what the rows predict; returns the residual.
-  auto residual = [&](const StateVector& x, double x1_supplied, TransitMeasurement* out) {
+  auto residual = [&](const StateVector& x, double x1_supplied, TransitMeasurement* out,
+                      double x5_supplied = 0.0, bool model_x5_supplied = true) {
     transit::ReceiverTrack truth;
     truth.height_m = pass.fix.height_m;
     truth.vn_mps = s * (1 + x(kSpeedFactor)) * std::cos(th + x(kGyroHeading));
@@ -172,10 +173,13 @@ TEST(TransitMeasurement, RowsPredictASolvedFixTakenWhileMoving) {
     const auto counts = transit::simulate_counts(g, truth, 0.0);
     // map = true − x1, supplied height = map + x̂1.
     const double supplied_height = truth.height_m - x(kMapHeight) + x1_supplied;
-    const auto fix = transit::solve_fix(g, counts, supplied_height, s * std::cos(th), s * std::sin(th));
+    // The supplied velocity is the DR velocity corrected by the filter's x̂5.
+    const auto fix = transit::solve_fix(g, counts, supplied_height, s * std::cos(th + x5_supplied),
+                                        s * std::sin(th + x5_supplied));
     EXPECT_TRUE(fix.converged());
     // DR position = true − (x7, x8); the true position at t = 0 is the frame's origin.
-    const auto m = transit_fix(fix.north_m + x(kNorth), fix.east_m + x(kEast), rows, s, th, 50.0, x1_supplied);
+    const auto m = transit_fix(fix.north_m + x(kNorth), fix.east_m + x(kEast), rows, s, th, 50.0,
+                               {x1_supplied, model_x5_supplied ? x5_supplied : 0.0, 0.0});
     if (out) *out = m;
     return Eigen::Vector2d(m.north.z - m.north.h.dot(x), m.east.z - m.east.h.dot(x));
   };
@@ -187,6 +191,10 @@ TEST(TransitMeasurement, RowsPredictASolvedFixTakenWhileMoving) {
   EXPECT_LT(half.norm(), 0.3 * full.norm());
   // The dynamic part is far from negligible: without it the prediction misses by tens of metres.
   EXPECT_GT(std::abs(m.north.z - x0(kNorth)) + std::abs(m.east.z - x0(kEast)), 30.0);
+  // A supplied velocity that carried the filter's heading estimate x̂5 = 0.3°: modelled, the residual
+  // stays second order; ignored, it is the dynamic error of x̂5 itself.
+  EXPECT_LT(residual(x0, 5.0, nullptr, 0.3 * kDeg).norm(), 2.0);
+  EXPECT_GT(residual(x0, 5.0, nullptr, 0.3 * kDeg, false).norm(), 15.0);
   EXPECT_DOUBLE_EQ(m.north.r, 2500.0);
   EXPECT_EQ(m.north.h(kNorth), 1.0);
   EXPECT_EQ(m.east.h(kEast), 1.0);
