@@ -234,6 +234,21 @@ Eigen::Matrix<double, 2, 3> TransitSensitivity::matrix() const {
 
 namespace {
 
+// The receiver's true track over the pass, its noise-free counts, and a solver started at the true
+// frequency offset: the point at which both sensitivities differentiate the solution.
+struct NoiseFreePass {
+  ReceiverTrack track;
+  std::vector<DopplerCount> counts;
+  SolverOptions options;
+};
+NoiseFreePass noise_free_pass(const PassGeometry& g, const TrueMotion& truth) {
+  NoiseFreePass p;
+  p.track = true_track(g, truth);
+  p.counts = simulate_counts(g, p.track, truth.offset_mps);
+  p.options.start_offset_mps = truth.offset_mps;
+  return p;
+}
+
 // s with its six derivatives from the 2×3 matrix d(north, east)/d(height, vn, ve).
 TransitSensitivity with_derivative(TransitSensitivity s, const Eigen::Ref<const Eigen::MatrixXd>& d) {
   s.north_per_height = d(0, 0);
@@ -251,10 +266,7 @@ TransitSensitivity sensitivity(const PassGeometry& g, const TrueMotion& truth) {
   validate_truth(truth);
   TransitSensitivity s = unusable(g);
   if (!g.usable()) return s;
-  const ReceiverTrack tr = true_track(g, truth);
-  const auto counts = simulate_counts(g, tr, truth.offset_mps);
-  SolverOptions opt;
-  opt.start_offset_mps = truth.offset_mps;
+  const auto [tr, counts, opt] = noise_free_pass(g, truth);
   const FixSolution sol = solve_fix(g, counts, tr.height_m, tr.vn_mps, tr.ve_mps, opt);
   s.fix_status = sol.status;
   if (!sol.converged()) return s;
@@ -281,10 +293,7 @@ TransitSensitivity sensitivity_by_differences(const PassGeometry& g, const TrueM
   }
   TransitSensitivity s = unusable(g);
   if (!g.usable()) return s;
-  const ReceiverTrack tr = true_track(g, truth);
-  const auto counts = simulate_counts(g, tr, truth.offset_mps);
-  SolverOptions opt;
-  opt.start_offset_mps = truth.offset_mps;
+  const auto [tr, counts, opt] = noise_free_pass(g, truth);
   Eigen::Matrix<double, 2, 3> d;
   s.fix_status = FixStatus::converged;
   for (int j = 0; j < 3; ++j) {
