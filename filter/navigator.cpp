@@ -151,12 +151,12 @@ void Navigator::on_time(double t_s) {
   predict_to(t_s, 0.0, dr_.dr_heading_rad(gyro_heading_rad_));
 }
 
-double Navigator::local_north_m(double lat_rad) const {
-  return config_.dr.ellipsoid.meridional_radius_m(lat_rad) + dr_.position().height_m;
-}
-double Navigator::local_east_m(double lat_rad) const {
-  return (config_.dr.ellipsoid.prime_vertical_radius_m(lat_rad) + dr_.position().height_m) *
-         std::cos(lat_rad);
+Navigator::Offset Navigator::offset_from_dr(double lat_rad, double lon_rad) const {
+  const auto& p = dr_.position();
+  const auto& ell = config_.dr.ellipsoid;
+  return {(lat_rad - p.lat_rad) * (ell.meridional_radius_m(p.lat_rad) + p.height_m),
+          geodesy::wrap_lon_rad(lon_rad - p.lon_rad) *
+              ((ell.prime_vertical_radius_m(p.lat_rad) + p.height_m) * std::cos(p.lat_rad))};
 }
 
 ProcessModel Navigator::process_model() const {
@@ -290,10 +290,8 @@ void Navigator::on_gnss_position(double t_s, double lat_rad, double lon_rad,
 void Navigator::on_gnss_position(double t_s, double lat_rad, double lon_rad,
                                  std::optional<double> height_msl_m, const GnssSigma& sigma) {
   heard(Sensor::gnss, t_s);
-  const auto& p = dr_.position();
-  const double north = (lat_rad - p.lat_rad) * local_north_m(p.lat_rad);
-  const double east = geodesy::wrap_lon_rad(lon_rad - p.lon_rad) * local_east_m(p.lat_rad);
-  const auto m = gnss_position(north, east, sigma.north_m, sigma.east_m);
+  const Offset d = offset_from_dr(lat_rad, lon_rad);
+  const auto m = gnss_position(d.north_m, d.east_m, sigma.north_m, sigma.east_m);
   apply(Fusion::gnss_position, {m.north, m.east});
   if (height_msl_m && map_ != nullptr) {
     const auto map = map_->height(lat_rad / geodesy::deg, lon_rad / geodesy::deg);
@@ -345,10 +343,10 @@ void Navigator::on_transit_fix(double t_s, double lat_rad, double lon_rad, doubl
   // The DR displacement since closest approach, excluding the filter's corrections.
   const double dn = travelled_north_m_ - then.north_m;
   const double de = travelled_east_m_ - then.east_m;
-  const auto& p = dr_.position();
   // Fix − DR of that time = fix − (DR now − displacement).
-  const double north = (lat_rad - p.lat_rad) * local_north_m(p.lat_rad) + dn;
-  const double east = geodesy::wrap_lon_rad(lon_rad - p.lon_rad) * local_east_m(p.lat_rad) + de;
+  const Offset d = offset_from_dr(lat_rad, lon_rad);
+  const double north = d.north_m + dn;
+  const double east = d.east_m + de;
   // A DG reset since then moved x̂5 into the heading adjustment: x5 now = x5 then − what was folded.
   SuppliedEstimate supplied = then.estimate;
   supplied.x5_rad -= heading_folded_rad_ - then.heading_folded_rad;

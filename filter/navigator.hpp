@@ -189,8 +189,11 @@ class Navigator {
   void feed_back();
   void dg_reset();
   void update_mode();
-  double local_north_m(double lat_rad) const;
-  double local_east_m(double lat_rad) const;
+  // A position minus the DR position, in metres north and east at the DR position.
+  struct Offset {
+    double north_m, east_m;
+  };
+  Offset offset_from_dr(double lat_rad, double lon_rad) const;
   ProcessModel process_model() const;
   void predict_to(double t_s, double distance_m, double heading_rad);
   void heard(Sensor s, double t_s);
