@@ -25,4 +25,12 @@ endfunction()
 
 plans_add_tests(filter LIBS plans_filter)
 plans_add_tests(geodata LIBS plans_geodata GDAL::GDAL)  # the tests write rasters with GDAL
+# Bridge tests: one folder per wire protocol, present once the library is.
+foreach(sub nmea can socketcan serial)
+  if(TARGET plans_${sub})
+    plans_add_tests(${sub} LIBS plans_${sub})
+  endif()
+endforeach()
+# Tests that need a kernel with vcan: run inside User-Mode Linux (tests/uml/run-in-uml).
+include(${CMAKE_CURRENT_SOURCE_DIR}/socketcan/vcan.cmake OPTIONAL)
 add_subdirectory(tools)
