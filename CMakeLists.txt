@@ -34,6 +34,7 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/ DESTINATION ${CMAKE_INSTALL_DATADI
 add_subdirectory(filter)
 add_subdirectory(geodata)
 add_subdirectory(bridges)
+add_subdirectory(sim)
 add_subdirectory(tools)
 
 if(PLANS_BUILD_TESTS)

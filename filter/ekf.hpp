@@ -22,7 +22,7 @@ struct ProcessModel {
   Markov baro_height{302400.0, 100.0 * 100.0};       // x2: weather, half a week
   Markov mag_heading{3600.0, 0.02 * 0.02};           // x3: hourly field variation
   Markov gyro_drift{36000.0, 4.848e-6 * 4.848e-6};   // x4: 1°/h
-  Markov gyro_heading{3600.0, 0.0175 * 0.0175};      // x5 in GC mode: 1°/cos(lat)
+  Markov gyro_heading{43200.0, 0.0175 * 0.0175};     // x5 in GC mode: 1°/cos(lat), 12 h
   Markov speed_factor{3600.0, 0.01 * 0.01};          // x6: ~1 % of distance
   double position_walk_m2_per_s = 0.0;               // white noise on x7, x8
 };

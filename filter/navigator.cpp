@@ -229,13 +229,22 @@ void Navigator::on_magnetic_heading(double t_s, double magnetic_heading_rad) {
   heard(Sensor::magnetic, t_s);
   if (model_ == nullptr || !heading_fusion_allowed()) return;
   const auto& p = dr_.position();
-  geomag::MagneticElements field;
-  try {
-    field = model_->evaluate(p.lat_rad / geodesy::deg, p.lon_rad / geodesy::deg,
-                             height_msl_m_ / 1000.0, config_.decimal_year);
-  } catch (const geomag::OutOfRange&) {
-    return;  // a date or place the model does not cover: no magnetic heading
+  // The field changes over kilometres and years: it is evaluated again only when the vehicle has
+  // moved field_refresh_m, the date has changed, or field_refresh_s has passed.
+  if (!field_ || field_->year != config_.decimal_year || t_s - field_->t_s >= config_.field_refresh_s ||
+      std::hypot((p.lat_rad - field_->at.lat_rad) * 6.4e6,
+                 geodesy::wrap_lon_rad(p.lon_rad - field_->at.lon_rad) * 6.4e6 * std::cos(p.lat_rad)) >=
+          config_.field_refresh_m) {
+    try {
+      field_ = FieldAt{t_s, p, config_.decimal_year,
+                       model_->evaluate(p.lat_rad / geodesy::deg, p.lon_rad / geodesy::deg,
+                                        height_msl_m_ / 1000.0, config_.decimal_year)};
+    } catch (const geomag::OutOfRange&) {
+      field_.reset();
+      return;  // a date or place the model does not cover: no magnetic heading
+    }
   }
+  const geomag::MagneticElements& field = field_->field;
   status_.magnetic_deweighted = field.h_nt < config_.min_horizontal_field_nt;
   if (status_.magnetic_deweighted) {
     prefilter_.reset();
@@ -272,12 +281,22 @@ void Navigator::on_baro(double t_s, double pressure_pa) {
   if (t_s - last_map_baro_s_ < config_.map_baro_interval_s || map_ == nullptr) return;
   last_map_baro_s_ = t_s;
   const auto& p = dr_.position();
-  const auto map = map_->height(p.lat_rad / geodesy::deg, p.lon_rad / geodesy::deg);
+  const auto map = map_height(p.lat_rad, p.lon_rad);
   status_.no_map = !map;
   if (!map) return;
   config_.process.map_height.variance = map->sigma_m * map->sigma_m;
   apply(Fusion::map_baro, {map_minus_baro(map->height_msl_m, baro_m, config_.map_baro_white_sigma_m)});
   height_msl_m_ = map->height_msl_m + ekf_.x()(kMapHeight);
+}
+
+std::optional<terrain::MapHeight> Navigator::map_height(double lat_rad, double lon_rad) const {
+  auto h = map_->height(lat_rad / geodesy::deg, lon_rad / geodesy::deg);
+  if (h && h->height_msl_m < config_.map_floor_msl_m) {
+    h->height_msl_m = config_.map_floor_msl_m;
+    const auto& e = map_->error_model();
+    h->sigma_m = e.base_m + e.fraction * std::abs(config_.map_floor_msl_m);
+  }
+  return h;
 }
 
 void Navigator::on_gnss_position(double t_s, double lat_rad, double lon_rad,
@@ -294,7 +313,7 @@ void Navigator::on_gnss_position(double t_s, double lat_rad, double lon_rad,
   const auto m = gnss_position(d.north_m, d.east_m, sigma.north_m, sigma.east_m);
   apply(Fusion::gnss_position, {m.north, m.east});
   if (height_msl_m && map_ != nullptr) {
-    const auto map = map_->height(lat_rad / geodesy::deg, lon_rad / geodesy::deg);
+    const auto map = map_height(lat_rad, lon_rad);
     if (map) {
       // z2's noise as a DOP-scaled one with unit DOP: the receiver's vertical σ itself.
       apply(Fusion::map_gnss_height, {map_minus_gnss_height(map->height_msl_m, *height_msl_m, 1.0,

@@ -71,11 +71,19 @@ struct NavigatorConfig {
   // Temporal field variation (1σ, nT): the declination's Markov part x3 has M3 = (this / H)².
   double field_variation_nt = 100.0;
   double decimal_year = 2026.0;             // for the magnetic model; set_decimal_year updates it
+  // The model is evaluated again after this distance (m) or time (s). r km from a dip pole a step of
+  // d km turns the declination by up to d/r rad: 500 m is 0.07° at 400 km, where H ≈ 1 000 nT and the
+  // magnetic heading is deweighted; elsewhere far less.
+  double field_refresh_m = 500.0;
+  double field_refresh_s = 60.0;
 
   // Height (z1, z2).
   atmosphere::StandardAtmosphere atmosphere = atmosphere::StandardAtmosphere::icao();
   double map_baro_interval_s = 60.0;
-  double map_baro_white_sigma_m = 20.0;  // baro transducer ≈ 15 m, map quantisation 50/√12 m
+  double map_baro_white_sigma_m = 20.0;
+  // A land vehicle where the map shows sea floor is on the surface (sea ice, a frozen lake): map
+  // heights below this are read as this, with the map's base σ, m above mean sea level.
+  double map_floor_msl_m = 0.0;  // baro transducer ≈ 15 m, map quantisation 50/√12 m
   double gnss_sigma_per_vdop_m = 8.0;
 
   // Drift (z4): stationary in DG mode for this long gives one measurement.
@@ -194,6 +202,7 @@ class Navigator {
     double north_m, east_m;
   };
   Offset offset_from_dr(double lat_rad, double lon_rad) const;
+  std::optional<terrain::MapHeight> map_height(double lat_rad, double lon_rad) const;
   ProcessModel process_model() const;
   void predict_to(double t_s, double distance_m, double heading_rad);
   void heard(Sensor s, double t_s);
@@ -234,6 +243,13 @@ class Navigator {
     double heading_folded_rad;  // Σ of x̂5 folded into the adjustment by DG resets up to then
   };
   double heading_folded_rad_ = 0;
+  struct FieldAt {
+    double t_s;
+    geodesy::Position at;
+    double year;
+    geomag::MagneticElements field;
+  };
+  std::optional<FieldAt> field_;  // the field last evaluated, where and when
   std::deque<Past> history_;
   double travelled_north_m_ = 0, travelled_east_m_ = 0;
   struct HeadingSample {

@@ -25,6 +25,7 @@ endfunction()
 
 plans_add_tests(filter LIBS plans_filter)
 plans_add_tests(geodata LIBS plans_geodata GDAL::GDAL)  # the tests write rasters with GDAL
+plans_add_tests(sim LIBS plans_sim)
 # Bridge tests: one folder per wire protocol, present once the library is.
 foreach(sub nmea can socketcan serial)
   if(TARGET plans_${sub})

@@ -4,6 +4,7 @@
 
 #include <Eigen/Dense>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -93,8 +94,9 @@ TEST(ProcessNoise, IsEquation29AndReachesTheSteadyStateVariance) {
   EXPECT_DOUBLE_EQ(q(kMapHeight), m.map_height.variance * (1 - std::exp(-120.0 / m.map_height.tau_s)));
   EXPECT_DOUBLE_EQ(q(kGyroDrift), 0.0);
   EXPECT_GT(q(kGyroHeading), 0.0);
-  // Propagate from zero uncertainty for twelve map correlation times (20 h): P → M.
-  for (int i = 0; i < 1200; ++i) f.predict(60.0, {0.0, 0.0}, m);
+  // Propagate from zero uncertainty for twelve of the longest of these correlation times: P → M.
+  const double longest = std::max({m.map_height.tau_s, m.speed_factor.tau_s, m.gyro_heading.tau_s});
+  for (int i = 0; i < static_cast<int>(12 * longest / 60.0); ++i) f.predict(60.0, {0.0, 0.0}, m);
   EXPECT_NEAR(f.P()(kMapHeight, kMapHeight), m.map_height.variance, 1e-6 * m.map_height.variance);
   EXPECT_NEAR(f.P()(kSpeedFactor, kSpeedFactor), m.speed_factor.variance, 1e-6 * m.speed_factor.variance);
   EXPECT_NEAR(f.P()(kGyroHeading, kGyroHeading), m.gyro_heading.variance, 1e-6 * m.gyro_heading.variance);
