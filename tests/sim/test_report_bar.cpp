@@ -1,0 +1,49 @@
+// The accuracy bar (issue: simulator and Monte Carlo): for each of the report's four scenarios,
+// 20 runs × 24 h as the report did,
+//  - the simulated sensors are at least as hard as the report's (DR position, gyro heading and
+//    flux-valve heading RMS ≥ 0.65 × the report's),
+//  - PLANS's RMS position and heading errors are at most the report's,
+//  - the filter's 95 % ellipse holds the truth 90–99 % of the time.
+// docs/accuracy.md has the same numbers (plans-sim accuracy).
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "sim/monte_carlo.hpp"
+
+namespace plans::sim {
+namespace {
+
+class ReportBar : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(ReportBar, SensorsAsHardPlansAsGoodUncertaintyHonest) {
+  const auto s = *find_scenario(GetParam());
+  ASSERT_TRUE(s.report);
+  const auto& rep = *s.report;
+  MonteCarloOptions o;  // 20 × 24 h, seed 1
+  const auto r = monte_carlo(s, sensor_model(s), Environment::load(s), o);
+  const auto& m = r.summary;
+  std::printf("%s: position %.0f (report %.0f) m, heading %.2f (%.2f) deg, DR %.0f (%.0f) m, gyro %.2f (%.2f), "
+              "flux %.2f (%.2f) deg, containment95 %.3f, NEES %.2f, fix interval %.1f min, %.1f s\n",
+              s.name.c_str(), m.plans_position_m, rep.plans_position_m, m.plans_heading_deg, rep.plans_heading_deg,
+              m.dr_position_m, rep.dr_position_m, m.gyro_heading_deg, rep.gyro_heading_deg, m.flux_heading_deg,
+              rep.flux_heading_deg, m.containment95, m.nees, m.fix_interval_min, r.wall_s);
+  EXPECT_GE(m.dr_position_m, 0.65 * rep.dr_position_m);
+  EXPECT_GE(m.gyro_heading_deg, 0.65 * rep.gyro_heading_deg);
+  EXPECT_GE(m.flux_heading_deg, 0.65 * rep.flux_heading_deg);
+  EXPECT_LE(m.plans_position_m, rep.plans_position_m);
+  EXPECT_LE(m.plans_heading_deg, rep.plans_heading_deg);
+  EXPECT_GE(m.containment95, 0.90);
+  EXPECT_LE(m.containment95, 0.99);
+}
+
+INSTANTIATE_TEST_SUITE_P(PaperScenarios, ReportBar,
+                         ::testing::Values("paper-gc-65n", "paper-gc-pole", "paper-dg-65n", "paper-dg-pole"),
+                         [](const ::testing::TestParamInfo<const char*>& p) {
+                           std::string n = p.param;
+                           for (auto& c : n) c = c == '-' ? '_' : c;
+                           return n;
+                         });
+
+}  // namespace
+}  // namespace plans::sim
