@@ -94,6 +94,8 @@ std::string to_svg(const Chart& chart) {
     s << "\"/>\n";
   }
   double ly = kTop + 14;
+  s << "<rect x=\"" << kLeft + 4 << "\" y=\"" << kTop + 2 << "\" width=\"290\" height=\""
+    << 16 * chart.lines.size() + 4 << "\" fill=\"white\" fill-opacity=\"0.85\"/>\n";
   for (const auto& l : chart.lines) {
     s << "<line x1=\"" << kLeft + 10 << "\" y1=\"" << ly - 4 << "\" x2=\"" << kLeft + 40 << "\" y2=\"" << ly - 4
       << "\" stroke=\"" << l.colour << "\" stroke-width=\"2\"" << (l.dashed ? " stroke-dasharray=\"6 4\"" : "")
