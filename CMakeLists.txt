@@ -34,7 +34,13 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/ DESTINATION ${CMAKE_INSTALL_DATADI
 add_subdirectory(filter)
 add_subdirectory(geodata)
 add_subdirectory(bridges)
+add_subdirectory(bus)
 add_subdirectory(sim)
+foreach(edge daemon/config api)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/${edge}/CMakeLists.txt)
+    add_subdirectory(${edge})
+  endif()
+endforeach()
 add_subdirectory(tools)
 
 if(PLANS_BUILD_TESTS)

@@ -26,8 +26,9 @@ endfunction()
 plans_add_tests(filter LIBS plans_filter)
 plans_add_tests(geodata LIBS plans_geodata GDAL::GDAL)  # the tests write rasters with GDAL
 plans_add_tests(sim LIBS plans_sim)
-# Bridge tests: one folder per wire protocol, present once the library is.
-foreach(sub nmea can socketcan serial)
+plans_add_tests(bus LIBS plans_bus)
+# Bridge and edge tests: one folder per library, present once the library is.
+foreach(sub nmea can socketcan serial config api)
   if(TARGET plans_${sub})
     plans_add_tests(${sub} LIBS plans_${sub})
   endif()

@@ -1,0 +1,75 @@
+// The filter thread's published state: an immutable snapshot that readers (the HTTP API, storage,
+// the systemd status line) take without blocking the filter. Units SI unless the name says so.
+#pragma once
+
+#include <Eigen/Dense>
+#include <array>
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "filter/navigator.hpp"
+
+namespace plans::bus {
+
+// UTC as the receiver's clock gives it (or the system clock until a receiver has spoken).
+using UtcTime = std::chrono::sys_time<std::chrono::microseconds>;
+
+// The sensors the health API reports, in the contract's order and names.
+enum class SensorId { odometer, gyro, fluxvalve, mag3, attitude, baro, receiver };
+inline constexpr int kSensorIds = 7;
+std::string_view name(SensorId s);
+
+struct SensorHealth {
+  std::optional<double> last_age_s;  // since its last good input, s; none if never heard
+  double rate_hz = 0;                // good inputs per second over the last 10 s
+  std::uint64_t frames = 0;          // frames or sentences received, good or bad
+  std::uint64_t errors = 0;          // rejected: CRC, length, checksum, syntax, counter jumps, …
+};
+
+enum class Health { ok, degraded, fault };
+std::string_view name(Health h);
+
+struct BusStats {
+  std::uint64_t delivered = 0;     // measurements the filter took
+  std::uint64_t overflow = 0;      // dropped because the queue was full
+  std::uint64_t reordered = 0;     // arrived out of order but inside the window: put in order
+  std::uint64_t late = 0;          // arrived after the window: rejected
+};
+
+struct Snapshot {
+  std::optional<UtcTime> time;  // UTC of the solution
+  double bus_time_s = 0;        // the filter's clock (monotonic, or the replay's virtual clock)
+  nav::Solution solution;
+  nav::GyroMode gyro_mode = nav::GyroMode::off;
+  Health health = Health::fault;
+  std::vector<std::string> problems;   // why health is not ok, one line each
+  std::optional<double> last_fix_age_s;  // since the last accepted position fix (GNSS or Transit)
+  Eigen::Matrix<double, 8, 1> x = Eigen::Matrix<double, 8, 1>::Zero();
+  Eigen::Matrix<double, 8, 8> P = Eigen::Matrix<double, 8, 8>::Zero();
+  std::array<SensorHealth, kSensorIds> sensors{};
+  nav::NavigatorStatus navigator;  // per-fusion counts, innovations, test ratios, staleness
+  BusStats bus;
+};
+
+// The state names in x's order (digest §7), as the API lists them.
+inline constexpr std::array<const char*, 8> kStateNames{
+    "map_height_m", "baro_height_m", "magnetic_heading_rad", "gyro_drift_rad_per_s",
+    "gyro_heading_rad", "speed_factor", "north_m", "east_m"};
+
+// One writer (the filter thread), any number of readers; neither blocks the other.
+class SnapshotPublisher {
+ public:
+  void publish(std::shared_ptr<const Snapshot> s) { latest_.store(std::move(s)); }
+  std::shared_ptr<const Snapshot> latest() const { return latest_.load(); }  // null before the first
+
+ private:
+  std::atomic<std::shared_ptr<const Snapshot>> latest_;
+};
+
+}  // namespace plans::bus
