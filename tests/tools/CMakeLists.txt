@@ -7,3 +7,12 @@ target_compile_definitions(tools_test_plansctl PRIVATE
 add_dependencies(tools_test_plansctl plansctl)
 plans_warnings(tools_test_plansctl)
 gtest_discover_tests(tools_test_plansctl TEST_PREFIX "tools." DISCOVERY_TIMEOUT 60)
+
+add_executable(tools_test_plansctl_nmea test_plansctl_nmea.cpp)
+target_link_libraries(tools_test_plansctl_nmea PRIVATE nlohmann_json::nlohmann_json GTest::gtest
+                      GTest::gtest_main)
+target_compile_definitions(tools_test_plansctl_nmea PRIVATE
+  PLANSCTL="$<TARGET_FILE:plansctl>" PLANS_TEST_DATA_DIR="${PLANS_TEST_DATA_DIR}")
+add_dependencies(tools_test_plansctl_nmea plansctl)
+plans_warnings(tools_test_plansctl_nmea)
+gtest_discover_tests(tools_test_plansctl_nmea TEST_PREFIX "tools." DISCOVERY_TIMEOUT 60)

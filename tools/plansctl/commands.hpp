@@ -11,8 +11,12 @@ namespace plans::cli {
 
 int run_geomag(std::span<const std::string> args, std::ostream& out);
 int run_convert(std::span<const std::string> args, std::ostream& out);
+// Reads FILE, or `in` for "-"; invalid lines and the summary go to `err`.
+int run_nmea(std::span<const std::string> args, std::istream& in, std::ostream& out,
+             std::ostream& err);
 
 extern const char* const geomag_help;
 extern const char* const convert_help;
+extern const char* const nmea_help;
 
 }  // namespace plans::cli

@@ -14,6 +14,7 @@ constexpr const char* kUsage = R"(usage: plansctl COMMAND [OPTIONS]
 Offline tools (no daemon needed):
   geomag    magnetic field (declination, inclination, H, X, Y, Z, F and rates) from WMM2025 or IGRF-14
   convert   latitude/longitude to UTM (or UPS beyond 84°N / 80°S) and MGRS
+  nmea      decode a file of NMEA sentences (receiver capture or recorded session)
 
 Run 'plansctl COMMAND --help' for the options of a command. Add --json for machine-readable output.
 Shipped data (magnetic models, elevation, geoid) is found in $PLANS_DATA_DIR, beside the program
@@ -39,6 +40,11 @@ int main(int argc, char** argv) {
   const Command commands[] = {
       {"geomag", plans::cli::run_geomag, plans::cli::geomag_help},
       {"convert", plans::cli::run_convert, plans::cli::convert_help},
+      {"nmea",
+       [](std::span<const std::string> a, std::ostream& out) {
+         return plans::cli::run_nmea(a, std::cin, out, std::cerr);
+       },
+       plans::cli::nmea_help},
   };
   for (const auto& c : commands) {
     if (args[0] != c.name) continue;
