@@ -1,5 +1,9 @@
 #include "bus/snapshot.hpp"
 
+#include <type_traits>
+
+#include "bus/measurement.hpp"
+
 namespace plans::bus {
 
 std::string_view name(SensorId s) {
@@ -22,6 +26,22 @@ std::string_view name(Health h) {
     case Health::fault: return "fault";
   }
   return "?";
+}
+
+SensorId sensor_of(const Payload& p) {
+  return std::visit(
+      [](const auto& m) -> SensorId {
+        using T = std::decay_t<decltype(m)>;
+        if constexpr (std::is_same_v<T, OdometerSample>) return SensorId::odometer;
+        else if constexpr (std::is_same_v<T, GyroSample>) return SensorId::gyro;
+        else if constexpr (std::is_same_v<T, MagneticHeadingSample>) return SensorId::fluxvalve;
+        else if constexpr (std::is_same_v<T, MagneticFieldSample>) return SensorId::mag3;
+        else if constexpr (std::is_same_v<T, AttitudeSample>) return SensorId::attitude;
+        else if constexpr (std::is_same_v<T, BaroSample>) return SensorId::baro;
+        else if constexpr (std::is_same_v<T, Rejected>) return m.sensor;
+        else return SensorId::receiver;
+      },
+      p);
 }
 
 }  // namespace plans::bus

@@ -46,6 +46,8 @@ struct Snapshot {
   std::optional<UtcTime> time;  // UTC of the solution
   double bus_time_s = 0;        // the filter's clock (monotonic, or the replay's virtual clock)
   nav::Solution solution;
+  nav::Navigator::Aiding aiding;  // what the receiver is told ($PPLVH): the filter's velocity and height
+  bool initialised = false;       // false until the filter has a start position
   nav::GyroMode gyro_mode = nav::GyroMode::off;
   Health health = Health::fault;
   std::vector<std::string> problems;   // why health is not ok, one line each

@@ -27,6 +27,7 @@ plans_add_tests(filter LIBS plans_filter)
 plans_add_tests(geodata LIBS plans_geodata GDAL::GDAL)  # the tests write rasters with GDAL
 plans_add_tests(sim LIBS plans_sim)
 plans_add_tests(bus LIBS plans_bus)
+plans_add_tests(daemon LIBS plans_daemon)
 # Bridge and edge tests: one folder per library, present once the library is.
 foreach(sub nmea can socketcan serial config api)
   if(TARGET plans_${sub})

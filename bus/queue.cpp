@@ -1,0 +1,79 @@
+#include "bus/queue.hpp"
+
+#include <stdexcept>
+#include <string>
+
+namespace plans::bus {
+
+MeasurementQueue::MeasurementQueue(std::size_t capacity) : capacity_(capacity) {
+  if (capacity == 0) throw std::invalid_argument("bus queue capacity must be at least 1");
+}
+
+bool MeasurementQueue::push(Measurement m) {
+  {
+    std::lock_guard lock(mutex_);
+    if (closed_) return false;
+    if (items_.size() >= capacity_) {
+      ++overflow_;
+      return false;
+    }
+    items_.push_back(std::move(m));
+  }
+  ready_.notify_one();
+  return true;
+}
+
+bool MeasurementQueue::pop_all(std::vector<Measurement>& out, std::chrono::milliseconds timeout) {
+  std::unique_lock lock(mutex_);
+  ready_.wait_for(lock, timeout, [&] { return !items_.empty() || closed_; });
+  for (auto& m : items_) out.push_back(std::move(m));
+  items_.clear();
+  return !closed_;
+}
+
+void MeasurementQueue::close() {
+  {
+    std::lock_guard lock(mutex_);
+    closed_ = true;
+  }
+  ready_.notify_all();
+}
+
+std::uint64_t MeasurementQueue::overflow() const {
+  std::lock_guard lock(mutex_);
+  return overflow_;
+}
+
+Reorderer::Reorderer(std::chrono::microseconds window) : window_(window) {
+  if (window.count() < 0) throw std::invalid_argument("reorder window must not be negative");
+}
+
+void Reorderer::add(Measurement m) {
+  if (released_ && m.time < *released_) {
+    ++late_;
+    return;
+  }
+  if (newest_ && m.time < *newest_) ++reordered_;
+  if (!newest_ || m.time > *newest_) newest_ = m.time;
+  heap_.push({std::move(m), seq_++});
+}
+
+void Reorderer::pop_into(std::vector<Measurement>& out) {
+  // priority_queue::top is const: the item is copied out (a measurement is small).
+  Item item = heap_.top();
+  heap_.pop();
+  released_ = item.m.time;
+  out.push_back(std::move(item.m));
+}
+
+void Reorderer::release(std::vector<Measurement>& out) {
+  if (!newest_) return;
+  const BusTime due = *newest_ - window_;
+  while (!heap_.empty() && heap_.top().m.time <= due) pop_into(out);
+}
+
+void Reorderer::flush(std::vector<Measurement>& out) {
+  while (!heap_.empty()) pop_into(out);
+}
+
+}  // namespace plans::bus

@@ -1,0 +1,279 @@
+#include "daemon/core/filter_core.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <type_traits>
+
+namespace plans::daemon {
+
+namespace {
+
+using geodesy::deg;
+constexpr double kRateWindow_s = 10.0;
+constexpr double kAttitudeMaxAge_s = 1.0;
+constexpr double kSilentAdvance_s = 0.5;  // no odometer for this long: advance on the other inputs  // older attitude is not used to level MAG3 or for pitch
+
+template <class... F>
+struct Overloaded : F... {
+  using F::operator()...;
+};
+template <class... F>
+Overloaded(F...) -> Overloaded<F...>;
+
+double decimal_year(bus::UtcTime t) {
+  const auto days = std::chrono::floor<std::chrono::days>(t);
+  const std::chrono::year_month_day ymd{days};
+  const auto start = std::chrono::sys_days{ymd.year() / 1 / 1};
+  const auto next = std::chrono::sys_days{(ymd.year() + std::chrono::years{1}) / 1 / 1};
+  return static_cast<int>(ymd.year()) + std::chrono::duration<double>(t - start).count() /
+                                            std::chrono::duration<double>(next - start).count();
+}
+
+// Magnetic heading from a 3-axis magnetometer levelled with pitch and roll (x fwd, y right, z down).
+double levelled_heading(const bus::MagneticFieldSample& b, const bus::AttitudeSample& a) {
+  const double cp = std::cos(a.pitch_rad), sp = std::sin(a.pitch_rad);
+  const double cr = std::cos(a.roll_rad), sr = std::sin(a.roll_rad);
+  const double xh = b.bx_nt * cp + b.by_nt * sr * sp + b.bz_nt * cr * sp;
+  const double yh = b.by_nt * cr - b.bz_nt * sr;
+  const double h = std::atan2(-yh, xh);
+  return h < 0 ? h + 2 * geodesy::pi : h;
+}
+
+}  // namespace
+
+FilterCore::FilterCore(CoreConfig config, const geomag::MagneticModel* model, const terrain::ElevationMap* map,
+                       SnapshotSink on_snapshot, TrackSink on_track)
+    : config_(std::move(config)), model_(model), map_(map), on_snapshot_(std::move(on_snapshot)),
+      on_track_(std::move(on_track)) {}
+
+void FilterCore::count(bus::SensorId s, bool good, bus::BusTime t) {
+  auto& h = health_[static_cast<std::size_t>(s)];
+  ++h.frames;
+  if (!good) {
+    ++h.errors;
+    return;
+  }
+  h.last_good = t;
+  h.recent.push_back(t);
+  const auto window = bus::bus_time(kRateWindow_s).time_since_epoch();
+  while (!h.recent.empty() && t - h.recent.front() > window) h.recent.pop_front();
+}
+
+void FilterCore::start_at(double t_s, const geodesy::Position& p, double sigma_m) {
+  nav::NavigatorConfig c = config_.filter;
+  c.initial_position_sigma_m = std::max(c.initial_position_sigma_m, sigma_m);
+  nav_.emplace(c, p, t_s, model_, map_, config_.late);
+  last_advance_s_ = t_s;
+}
+
+std::optional<bus::UtcTime> FilterCore::utc_at(bus::BusTime t) const {
+  const auto offset = utc_offset_ ? utc_offset_ : utc_fallback_;
+  if (!offset) return std::nullopt;
+  return bus::UtcTime(t.time_since_epoch() + *offset);
+}
+
+void FilterCore::on_utc(bus::BusTime t, bus::UtcTime utc) {
+  utc_offset_ = utc.time_since_epoch() - t.time_since_epoch();
+  if (nav_) nav_->set_decimal_year(decimal_year(utc));
+  config_.filter.decimal_year = decimal_year(utc);
+}
+
+void FilterCore::take(const bus::Measurement& m) {
+  if (now_ && m.time < *now_) return;  // the Reorderer guarantees order; a bug otherwise
+  now_ = m.time;
+  const bool rejected = std::holds_alternative<bus::Rejected>(m.payload);
+  if (!rejected || !std::get<bus::Rejected>(m.payload).counter_only) {
+    count(bus::sensor_of(m.payload), !rejected, m.time);
+  } else {
+    ++health_[static_cast<std::size_t>(std::get<bus::Rejected>(m.payload).sensor)].errors;
+  }
+  const double t_s = bus::seconds(m.time);
+  dispatch(t_s, m.payload);
+  // Without odometer readings the filter is still advanced (and the odometer's silence noticed).
+  if (nav_ && t_s - last_advance_s_ >= kSilentAdvance_s) {
+    nav_->on_time(t_s);
+    last_advance_s_ = t_s;
+  }
+  emit(m.time);
+}
+
+void FilterCore::dispatch(double t_s, const bus::Payload& p) {
+  const auto before = nav_ ? nav_->status().fusion : std::array<nav::FusionStatus, nav::kFusionTypes>{};
+  std::visit(
+      Overloaded{
+          [&](const bus::OdometerSample& o) {
+            if (!nav_) {
+              if (!config_.start) return;
+              start_at(t_s, *config_.start, 0.0);
+            }
+            std::optional<double> pitch;
+            if (attitude_ && !attitude_->fault && attitude_time_ &&
+                t_s - bus::seconds(*attitude_time_) <= kAttitudeMaxAge_s) {
+              pitch = attitude_->pitch_rad;
+            }
+            nav_->on_odometer(t_s, o.reading, pitch);
+            last_advance_s_ = t_s;
+          },
+          [&](const bus::GyroSample& g) {
+            if (nav_) nav_->on_gyro(t_s, g.heading_rad, g.mode, g.fault);
+          },
+          [&](const bus::MagneticHeadingSample& h) {
+            if (nav_ && !h.fault) nav_->on_magnetic_heading(t_s, h.magnetic_heading_rad);
+          },
+          [&](const bus::MagneticFieldSample& b) {
+            if (!nav_ || b.fault || !attitude_ || attitude_->fault || !attitude_time_ ||
+                t_s - bus::seconds(*attitude_time_) > kAttitudeMaxAge_s) {
+              return;  // a strapdown magnetometer needs the attitude to give a heading
+            }
+            nav_->on_magnetic_heading(t_s, levelled_heading(b, *attitude_));
+          },
+          [&](const bus::AttitudeSample& a) {
+            attitude_ = a;
+            attitude_time_ = bus::bus_time(t_s);
+          },
+          [&](const bus::BaroSample& b) {
+            if (nav_ && !b.fault) nav_->on_baro(t_s, b.pressure_pa);
+          },
+          [&](const bus::GnssPosition& g) {
+            if (!nav_) {
+              start_at(t_s, {g.lat_rad, g.lon_rad, g.height_msl_m.value_or(0.0)},
+                       g.sigma ? std::max(g.sigma->north_m, g.sigma->east_m)
+                               : g.hdop * config_.filter.gnss_sigma_per_hdop_m);
+              return;
+            }
+            if (g.sigma) {
+              nav_->on_gnss_position(t_s, g.lat_rad, g.lon_rad, g.height_msl_m, *g.sigma);
+            } else {
+              nav_->on_gnss_position(t_s, g.lat_rad, g.lon_rad, g.height_msl_m, g.hdop, g.vdop);
+            }
+          },
+          [&](const bus::GnssVelocity& v) {
+            if (nav_) nav_->on_gnss_velocity(t_s, v.vn_mps, v.ve_mps);
+          },
+          [&](const bus::TransitFix& f) {
+            const auto offset = utc_offset_ ? utc_offset_ : utc_fallback_;
+            if (!offset) {
+              ++health_[static_cast<std::size_t>(bus::SensorId::receiver)].errors;  // no UTC to place it
+              return;
+            }
+            const double tca_s = bus::seconds(bus::BusTime(f.closest_approach.time_since_epoch() - *offset));
+            if (!nav_) {
+              start_at(t_s, {f.lat_rad, f.lon_rad, 0.0}, f.static_sigma_m.value_or(config_.filter.transit_static_sigma_m));
+              return;
+            }
+            nav_->on_transit_fix(tca_s, f.lat_rad, f.lon_rad, f.max_elevation_rad, f.direction, f.side,
+                                 f.static_sigma_m);
+          },
+          [&](const bus::UtcTick& u) { on_utc(bus::bus_time(t_s), u.utc); },
+          [&](const bus::Rejected&) {},
+      },
+      p);
+  if (!nav_) return;
+  const auto& after = nav_->status().fusion;
+  for (auto f : {nav::Fusion::gnss_position, nav::Fusion::transit}) {
+    const auto i = static_cast<std::size_t>(f);
+    if (after[i].accepted > before[i].accepted) last_fix_ = bus::bus_time(t_s);
+  }
+}
+
+bus::Health FilterCore::assess(std::vector<std::string>& problems) const {
+  bus::Health h = bus::Health::ok;
+  auto worse = [&](bus::Health to, std::string why) {
+    if (static_cast<int>(to) > static_cast<int>(h)) h = to;
+    problems.push_back(std::move(why));
+  };
+  if (!nav_) {
+    worse(bus::Health::fault, config_.start ? "waiting for the odometer" : "no start position: waiting for a fix");
+    return h;
+  }
+  const auto& s = nav_->status();
+  if (s.sensors[static_cast<int>(nav::Sensor::odometer)].stale) worse(bus::Health::fault, "odometer silent");
+  if (s.sensors[static_cast<int>(nav::Sensor::gyro)].stale) worse(bus::Health::fault, "gyro silent");
+  if (!s.gyro_settled) worse(bus::Health::degraded, "gyrocompass settling");
+  if (!s.heading_initialised) worse(bus::Health::degraded, "heading not yet initialised");
+  if (s.magnetic_deweighted) worse(bus::Health::degraded, "horizontal field too weak: magnetic heading not used");
+  if (s.odometer_invalid) worse(bus::Health::degraded, "odometer-invalid mode");
+  if (bus_stats_.overflow > 0) worse(bus::Health::degraded, "bus overflow: measurements dropped");
+  return h;
+}
+
+std::shared_ptr<const bus::Snapshot> FilterCore::snapshot() const {
+  auto s = std::make_shared<bus::Snapshot>();
+  s->bus_time_s = now_ ? bus::seconds(*now_) : 0.0;
+  if (now_) s->time = utc_at(*now_);
+  s->health = assess(s->problems);
+  s->bus = bus_stats_;
+  for (int i = 0; i < bus::kSensorIds; ++i) {
+    const auto& h = health_[static_cast<std::size_t>(i)];
+    auto& o = s->sensors[static_cast<std::size_t>(i)];
+    o.frames = h.frames;
+    o.errors = h.errors;
+    if (h.last_good && now_) o.last_age_s = bus::seconds(*now_) - bus::seconds(*h.last_good);
+    o.rate_hz = static_cast<double>(h.recent.size()) / kRateWindow_s;
+  }
+  if (nav_) {
+    s->initialised = true;
+    s->solution = nav_->solution();
+    s->aiding = nav_->aiding();
+    s->navigator = nav_->status();
+    s->gyro_mode = s->navigator.mode;
+    s->x = nav_->navigator().ekf().x();
+    s->P = nav_->navigator().ekf().P();
+    if (last_fix_ && now_) s->last_fix_age_s = bus::seconds(*now_) - bus::seconds(*last_fix_);
+  }
+  return s;
+}
+
+void FilterCore::emit(bus::BusTime t) {
+  const double ts = bus::seconds(t);
+  if (on_snapshot_ && ts - last_publish_s_ >= config_.publish_interval_s) {
+    last_publish_s_ = ts;
+    on_snapshot_(snapshot());
+  }
+  if (on_track_ && nav_ && ts - last_track_s_ >= config_.track_interval_s) {
+    // On whole multiples of the interval, so two runs of one recording give the same points.
+    last_track_s_ = std::floor(ts / config_.track_interval_s) * config_.track_interval_s;
+    const auto sol = nav_->solution();
+    TrackPoint p;
+    p.bus_time = t;
+    p.time = utc_at(t);
+    p.lat_deg = sol.position.lat_rad / deg, p.lon_deg = sol.position.lon_rad / deg;
+    p.height_m = sol.position.height_m;
+    p.heading_deg = sol.heading_rad / deg, p.speed_mps = sol.speed_mps;
+    p.vn_mps = sol.vn_mps, p.ve_mps = sol.ve_mps;
+    p.sigma_north_m = sol.sigma_north_m, p.sigma_east_m = sol.sigma_east_m;
+    p.sigma_height_m = sol.sigma_height_m, p.sigma_heading_deg = sol.sigma_heading_rad / deg;
+    p.gyro_mode = nav_->status().mode;
+    std::vector<std::string> ignored;
+    p.health = assess(ignored);
+    on_track_(p);
+  }
+}
+
+std::string iso8601(bus::UtcTime t) {
+  const auto ms = std::chrono::floor<std::chrono::milliseconds>(t);
+  const auto days = std::chrono::floor<std::chrono::days>(ms);
+  const std::chrono::year_month_day ymd{days};
+  const std::chrono::hh_mm_ss hms{ms - days};
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%04d-%02u-%02uT%02ld:%02ld:%02ld.%03ldZ", static_cast<int>(ymd.year()),
+                static_cast<unsigned>(ymd.month()), static_cast<unsigned>(ymd.day()),
+                static_cast<long>(hms.hours().count()), static_cast<long>(hms.minutes().count()),
+                static_cast<long>(hms.seconds().count()), static_cast<long>(hms.subseconds().count()));
+  return buf;
+}
+
+std::string track_csv_header() {
+  return "time,lat_deg,lon_deg,height_m,heading_deg,speed_mps,sigma_north_m,sigma_east_m";
+}
+
+std::string track_csv_line(const TrackPoint& p) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "%s,%.7f,%.7f,%.1f,%.2f,%.2f,%.1f,%.1f",
+                p.time ? iso8601(*p.time).c_str() : "", p.lat_deg, p.lon_deg, p.height_m, p.heading_deg,
+                p.speed_mps, p.sigma_north_m, p.sigma_east_m);
+  return buf;
+}
+
+}  // namespace plans::daemon

@@ -1,0 +1,97 @@
+// The filter thread's work, without the thread: measurements in time order in, the navigator run on
+// them, sensor health kept, snapshots and 1 Hz track points out. No I/O and no clock of its own, so
+// the live daemon and a replay run exactly this code (a replay on the recording's virtual clock).
+#pragma once
+
+#include <array>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <optional>
+
+#include "bus/measurement.hpp"
+#include "bus/snapshot.hpp"
+#include "filter/late_fix.hpp"
+
+namespace plans::daemon {
+
+struct CoreConfig {
+  nav::NavigatorConfig filter;
+  nav::LateFixConfig late;
+  // Where the vehicle starts (an operator's entry or a stored state). Without it the filter starts at
+  // the first GNSS or Transit-type fix.
+  std::optional<geodesy::Position> start;
+  double publish_interval_s = 0.1;  // snapshots, bus time
+  double track_interval_s = 1.0;    // track points, bus time
+};
+
+// One point of the fused track (the contract's track CSV and the track table).
+struct TrackPoint {
+  bus::BusTime bus_time;
+  std::optional<bus::UtcTime> time;
+  double lat_deg = 0, lon_deg = 0, height_m = 0;
+  double heading_deg = 0, speed_mps = 0, vn_mps = 0, ve_mps = 0;
+  double sigma_north_m = 0, sigma_east_m = 0, sigma_height_m = 0, sigma_heading_deg = 0;
+  nav::GyroMode gyro_mode = nav::GyroMode::off;
+  bus::Health health = bus::Health::fault;
+};
+
+class FilterCore {
+ public:
+  using SnapshotSink = std::function<void(std::shared_ptr<const bus::Snapshot>)>;
+  using TrackSink = std::function<void(const TrackPoint&)>;
+
+  // model and map may be null; if given they must outlive the core.
+  FilterCore(CoreConfig config, const geomag::MagneticModel* model, const terrain::ElevationMap* map,
+             SnapshotSink on_snapshot = {}, TrackSink on_track = {});
+
+  // One measurement; times must not decrease (the Reorderer sees to it).
+  void take(const bus::Measurement& m);
+  // Bus statistics to carry in the snapshots (set by whoever owns the queue).
+  void set_bus_stats(const bus::BusStats& s) { bus_stats_ = s; }
+  // Live only: UTC = bus time + offset until the receiver gives UTC (the system clock's idea).
+  void set_utc_fallback(std::chrono::microseconds utc_minus_bus) { utc_fallback_ = utc_minus_bus; }
+
+  std::shared_ptr<const bus::Snapshot> snapshot() const;  // the state now
+  bool initialised() const { return nav_.has_value(); }
+  const nav::LateFixNavigator* navigator() const { return nav_ ? &*nav_ : nullptr; }
+  std::optional<bus::BusTime> now() const { return now_; }
+
+ private:
+  struct Health {
+    std::uint64_t frames = 0, errors = 0;
+    std::optional<bus::BusTime> last_good;
+    std::deque<bus::BusTime> recent;  // good inputs in the last rate window
+  };
+  void count(bus::SensorId s, bool good, bus::BusTime t);
+  void dispatch(double t_s, const bus::Payload& p);
+  void start_at(double t_s, const geodesy::Position& p, double sigma_m);
+  std::optional<bus::UtcTime> utc_at(bus::BusTime t) const;
+  void on_utc(bus::BusTime t, bus::UtcTime utc);
+  void emit(bus::BusTime t);
+  bus::Health assess(std::vector<std::string>& problems) const;
+
+  CoreConfig config_;
+  const geomag::MagneticModel* model_;
+  const terrain::ElevationMap* map_;
+  SnapshotSink on_snapshot_;
+  TrackSink on_track_;
+  std::optional<nav::LateFixNavigator> nav_;
+  std::array<Health, bus::kSensorIds> health_{};
+  bus::BusStats bus_stats_;
+  std::optional<bus::BusTime> now_;
+  std::optional<std::chrono::microseconds> utc_offset_, utc_fallback_;  // UTC − bus time
+  std::optional<bus::AttitudeSample> attitude_;
+  std::optional<bus::BusTime> attitude_time_;
+  std::optional<bus::BusTime> last_fix_;
+  long fixes_seen_ = 0;
+  double last_publish_s_ = -1e18, last_track_s_ = -1e18, last_advance_s_ = 0;
+};
+
+// The contract's track CSV: header and one line per point (time ISO 8601 UTC).
+std::string track_csv_header();
+std::string track_csv_line(const TrackPoint& p);
+// ISO 8601 UTC with milliseconds and Z.
+std::string iso8601(bus::UtcTime t);
+
+}  // namespace plans::daemon

@@ -1,0 +1,147 @@
+#include "daemon/core/filter_core.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace plans::daemon {
+namespace {
+
+using geodesy::deg;
+
+struct Drive {
+  CoreConfig config;
+  std::vector<std::shared_ptr<const bus::Snapshot>> snapshots;
+  std::vector<TrackPoint> track;
+  FilterCore core;
+  std::uint32_t pulses = 0;
+  std::uint16_t ms = 0;
+  double t = 1000.0;
+
+  static CoreConfig with_start() {
+    CoreConfig c;
+    c.start = geodesy::Position{65 * deg, -100 * deg, 0};
+    return c;
+  }
+  explicit Drive(CoreConfig c = with_start())
+      : config(c), core(c, nullptr, nullptr, [this](auto s) { snapshots.push_back(s); },
+                        [this](const TrackPoint& p) { track.push_back(p); }) {}
+  void take(bus::Payload p) { core.take({bus::bus_time(t), std::move(p)}); }
+  // 10 m/s due north for `seconds`.
+  void run(double seconds) {
+    for (int i = 0; i < std::lround(seconds * 4); ++i) {
+      t += 0.25;
+      pulses += 12;  // 12 × 0.2094 m in 0.25 s ≈ 10 m/s
+      ms = static_cast<std::uint16_t>(ms + 250);
+      take(bus::GyroSample{0.0, nav::GyroMode::gyrocompass, true, false});
+      take(bus::OdometerSample{{pulses, ms, false, false}});
+    }
+  }
+};
+
+TEST(FilterCore, StartsAtTheConfiguredPositionAndNavigates) {
+  Drive d;
+  EXPECT_FALSE(d.core.initialised());
+  EXPECT_EQ(d.core.snapshot()->health, bus::Health::fault);
+  d.run(60);
+  ASSERT_TRUE(d.core.initialised());
+  const auto s = d.core.snapshot();
+  EXPECT_TRUE(s->initialised);
+  // 60 s north at 10.05 m/s: about 600 m from the start.
+  EXPECT_NEAR((s->solution.position.lat_rad - 65 * deg) * 6.36e6, 603, 10);
+  EXPECT_NEAR(s->solution.speed_mps, 10.05, 0.05);
+  EXPECT_EQ(s->gyro_mode, nav::GyroMode::gyrocompass);
+  EXPECT_EQ(s->health, bus::Health::ok) << (s->problems.empty() ? "" : s->problems[0]);
+  EXPECT_EQ(s->sensors[static_cast<int>(bus::SensorId::odometer)].frames, 240u);
+  EXPECT_NEAR(s->sensors[static_cast<int>(bus::SensorId::odometer)].rate_hz, 4.0, 0.11);
+  EXPECT_DOUBLE_EQ(*s->sensors[static_cast<int>(bus::SensorId::odometer)].last_age_s, 0.0);
+  EXPECT_FALSE(s->sensors[static_cast<int>(bus::SensorId::baro)].last_age_s);
+  // Snapshots at most at 10 Hz of bus time (here with every 4 Hz step), track points at 1 Hz.
+  EXPECT_EQ(d.snapshots.size(), 240u);
+  EXPECT_NEAR(static_cast<double>(d.track.size()), 60, 1);
+  EXPECT_FALSE(d.track.back().time);  // no UTC yet
+}
+
+TEST(FilterCore, WithoutAStartItWaitsForTheFirstGnssFix) {
+  Drive d(CoreConfig{});
+  d.run(5);
+  EXPECT_FALSE(d.core.initialised());
+  EXPECT_EQ(d.core.snapshot()->problems.at(0), "no start position: waiting for a fix");
+  d.take(bus::GnssPosition{70 * deg, -90 * deg, 100.0, 1.0, 1.5, std::nullopt});
+  EXPECT_TRUE(d.core.initialised());
+  d.run(1);
+  EXPECT_NEAR(d.core.snapshot()->solution.position.lat_rad / deg, 70.0, 1e-3);
+}
+
+TEST(FilterCore, UtcFromTheReceiverTimesTheTrackAndPlacesTransitFixes) {
+  Drive d;
+  d.run(10);
+  const bus::UtcTime utc0{std::chrono::seconds(489110400)};  // 1985-07-02T00:00:00Z
+  d.take(bus::UtcTick{utc0});
+  d.run(600);
+  ASSERT_TRUE(d.track.back().time);
+  EXPECT_EQ(iso8601(*d.track.back().time).substr(0, 19), "1985-07-02T00:10:00");
+  // A Transit-type fix for a closest approach 5 min ago, 100 m east of where the DR was then.
+  const auto tca = bus::UtcTime(utc0.time_since_epoch() + std::chrono::seconds(300));
+  const auto then = d.track.at(d.track.size() - 301);
+  bus::TransitFix f;
+  f.closest_approach = tca;
+  f.lat_rad = then.lat_deg * deg;
+  f.lon_rad = then.lon_deg * deg + 100.0 / (6.39e6 * std::cos(65.03 * deg));
+  f.max_elevation_rad = 35 * deg;
+  d.take(f);
+  const auto s = d.core.snapshot();
+  EXPECT_EQ(s->navigator.fusion[static_cast<int>(nav::Fusion::transit)].accepted, 2);
+  ASSERT_TRUE(s->last_fix_age_s);
+  EXPECT_DOUBLE_EQ(*s->last_fix_age_s, 0.0);
+  const nav::LateFixNavigator* n = d.core.navigator();
+  ASSERT_NE(n, nullptr);
+  if (n != nullptr) {
+    EXPECT_EQ(n->replays(), 1);
+  }
+}
+
+TEST(FilterCore, RejectionsCountAsErrorsAndASilentOdometerIsAFault) {
+  Drive d;
+  d.run(10);
+  d.take(bus::Rejected{bus::SensorId::gyro, "bad CRC", false});
+  d.take(bus::Rejected{bus::SensorId::gyro, "rolling counter skipped 2 frames", true});
+  auto s = d.core.snapshot();
+  const auto& g = s->sensors[static_cast<int>(bus::SensorId::gyro)];
+  EXPECT_EQ(g.errors, 2u);
+  EXPECT_EQ(g.frames, 41u);  // the counter jump is not a frame of its own
+  // Only baro for 5 s: odometer and gyro go stale.
+  for (int i = 0; i < 5; ++i) {
+    d.t += 1.0;
+    d.take(bus::BaroSample{100000.0, 0.0, false});
+  }
+  s = d.core.snapshot();
+  EXPECT_EQ(s->health, bus::Health::fault);
+  EXPECT_NE(std::find(s->problems.begin(), s->problems.end(), "odometer silent"), s->problems.end());
+  d.run(2);
+  EXPECT_EQ(d.core.snapshot()->health, bus::Health::ok);
+}
+
+TEST(FilterCore, ALevelledMagnetometerGivesTheFilterAHeading) {
+  Drive d;
+  d.run(1);
+  // Field pointing forward-down with the vehicle level: magnetic heading 0. The filter has no model
+  // here, so the heading is counted as heard only.
+  d.take(bus::AttitudeSample{0.0, 0.0, false});
+  d.take(bus::MagneticFieldSample{10000.0, 0.0, 50000.0, false});
+  const auto s = d.core.snapshot();
+  EXPECT_EQ(s->sensors[static_cast<int>(bus::SensorId::mag3)].frames, 1u);
+  EXPECT_TRUE(s->navigator.sensors[static_cast<int>(nav::Sensor::magnetic)].last_s);
+}
+
+TEST(TrackCsv, IsTheContractsFormat) {
+  EXPECT_EQ(track_csv_header(), "time,lat_deg,lon_deg,height_m,heading_deg,speed_mps,sigma_north_m,sigma_east_m");
+  TrackPoint p;
+  p.time = bus::UtcTime(std::chrono::milliseconds(1733000000250));
+  p.lat_deg = 74.7, p.lon_deg = -95.0, p.height_m = 12.34, p.heading_deg = 45.678, p.speed_mps = 9.996;
+  p.sigma_north_m = 150.04, p.sigma_east_m = 99.96;
+  EXPECT_EQ(track_csv_line(p), "2024-11-30T20:53:20.250Z,74.7000000,-95.0000000,12.3,45.68,10.00,150.0,100.0");
+}
+
+}  // namespace
+}  // namespace plans::daemon
