@@ -72,6 +72,12 @@ void Reorderer::release(std::vector<Measurement>& out) {
   while (!heap_.empty() && heap_.top().m.time <= due) pop_into(out);
 }
 
+void Reorderer::release_until(BusTime t, std::vector<Measurement>& out) {
+  while (!heap_.empty() && heap_.top().m.time <= t) pop_into(out);
+  // Time itself has been released up to t: anything older that arrives now is late.
+  if (!released_ || *released_ < t) released_ = t;
+}
+
 void Reorderer::flush(std::vector<Measurement>& out) {
   while (!heap_.empty()) pop_into(out);
 }

@@ -44,6 +44,9 @@ class Reorderer {
   void add(Measurement m);
   // Appends, in time order, every measurement older than the newest seen by more than the window.
   void release(std::vector<Measurement>& out);
+  // Appends, in time order, everything at or before t (live: the clock has moved on even when no
+  // newer measurement arrives); from then on a measurement older than t is late.
+  void release_until(BusTime t, std::vector<Measurement>& out);
   // Appends everything held (end of a replay, shutdown).
   void flush(std::vector<Measurement>& out);
   std::uint64_t reordered() const { return reordered_; }

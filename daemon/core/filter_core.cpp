@@ -98,6 +98,16 @@ void FilterCore::take(const bus::Measurement& m) {
   emit(m.time);
 }
 
+void FilterCore::advance(bus::BusTime t) {
+  if (now_ && t <= *now_) return;
+  now_ = t;
+  if (nav_) {
+    nav_->on_time(bus::seconds(t));
+    last_advance_s_ = bus::seconds(t);
+  }
+  emit(t);
+}
+
 void FilterCore::dispatch(double t_s, const bus::Payload& p) {
   const auto before = nav_ ? nav_->status().fusion : std::array<nav::FusionStatus, nav::kFusionTypes>{};
   std::visit(

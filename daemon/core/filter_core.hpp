@@ -47,6 +47,9 @@ class FilterCore {
 
   // One measurement; times must not decrease (the Reorderer sees to it).
   void take(const bus::Measurement& m);
+  // Live, when no measurement has come for a while: the filter advances to t (sensors go stale,
+  // health says so) and a snapshot is published.
+  void advance(bus::BusTime t);
   // Bus statistics to carry in the snapshots (set by whoever owns the queue).
   void set_bus_stats(const bus::BusStats& s) { bus_stats_ = s; }
   // Live only: UTC = bus time + offset until the receiver gives UTC (the system clock's idea).

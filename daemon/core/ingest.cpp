@@ -86,8 +86,12 @@ void CanIngest::frame(bus::BusTime t, const can::RawFrame& f, std::vector<bus::M
   }
 }
 
-void NmeaIngest::bytes(bus::BusTime t, std::string_view chunk, std::vector<bus::Measurement>& out) {
-  for (const auto& l : framer_.feed(chunk)) sentence(t, l.result, out);
+void NmeaIngest::bytes(bus::BusTime t, std::string_view chunk, std::vector<bus::Measurement>& out,
+                       std::vector<std::string>* lines) {
+  for (auto& l : framer_.feed(chunk)) {
+    sentence(t, l.result, out);
+    if (lines) lines->push_back(std::move(l.text));
+  }
 }
 
 void NmeaIngest::line(bus::BusTime t, std::string_view text, std::vector<bus::Measurement>& out) {

@@ -36,8 +36,10 @@ class CanIngest {
 class NmeaIngest {
  public:
   explicit NmeaIngest(std::size_t max_line_length = 256) : framer_(max_line_length) {}
-  // Raw bytes from the serial port (framed here) or one complete line (a recording).
-  void bytes(bus::BusTime t, std::string_view chunk, std::vector<bus::Measurement>& out);
+  // Raw bytes from the serial port (framed here) or one complete line (a recording). With `lines`,
+  // the text of every framed line is appended to it too (for the session recorder).
+  void bytes(bus::BusTime t, std::string_view chunk, std::vector<bus::Measurement>& out,
+             std::vector<std::string>* lines = nullptr);
   void line(bus::BusTime t, std::string_view text, std::vector<bus::Measurement>& out);
   const nmea::FramerCounters& counters() const { return framer_.counters(); }
 

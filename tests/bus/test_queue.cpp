@@ -101,3 +101,22 @@ TEST(Snapshot, PublisherHandsReadersTheLatestWithoutCopying) {
 
 }  // namespace
 }  // namespace plans::bus
+
+namespace plans::bus {
+namespace {
+
+TEST(Reorderer, ReleasingUpToAClockTimeMakesOlderArrivalsLate) {
+  Reorderer r(std::chrono::seconds(1));
+  std::vector<Measurement> out;
+  r.add(at(10.0, 1));
+  r.release_until(bus_time(10.5), out);
+  ASSERT_EQ(out.size(), 1u);
+  r.add(at(10.4, 2));  // older than the released clock: late
+  EXPECT_EQ(r.late(), 1u);
+  r.add(at(10.6, 3));
+  r.flush(out);
+  EXPECT_EQ(out.size(), 2u);
+}
+
+}  // namespace
+}  // namespace plans::bus

@@ -1,0 +1,62 @@
+#include "daemon/core/filter_thread.hpp"
+
+namespace plans::daemon {
+
+bus::BusTime bus_time_of(std::chrono::steady_clock::time_point t) {
+  return bus::BusTime(std::chrono::duration_cast<std::chrono::microseconds>(t.time_since_epoch()));
+}
+bus::BusTime bus_now() { return bus_time_of(std::chrono::steady_clock::now()); }
+
+FilterThread::FilterThread(CoreConfig config, const geomag::MagneticModel* model, const terrain::ElevationMap* map,
+                           std::size_t queue_capacity, std::chrono::microseconds reorder_window,
+                           bus::SnapshotPublisher& publisher, FilterCore::TrackSink on_track)
+    : queue_(queue_capacity), window_(reorder_window), publisher_(publisher),
+      core_(std::move(config), model, map, [this](auto s) { publisher_.publish(std::move(s)); },
+            std::move(on_track)),
+      reorder_(reorder_window) {
+  // Until the receiver gives UTC, the system clock's idea of it at start (read once: a later jump of
+  // the wall clock does not move the filter's times).
+  const auto utc = std::chrono::system_clock::now();
+  const auto mono = std::chrono::steady_clock::now();
+  core_.set_utc_fallback(std::chrono::duration_cast<std::chrono::microseconds>(utc.time_since_epoch()) -
+                         std::chrono::duration_cast<std::chrono::microseconds>(mono.time_since_epoch()));
+}
+
+FilterThread::~FilterThread() { stop(); }
+
+void FilterThread::start() {
+  if (thread_.joinable()) return;
+  thread_ = std::jthread([this](std::stop_token s) { run(s); });
+}
+
+void FilterThread::stop() {
+  queue_.close();
+  if (thread_.joinable()) thread_.join();
+}
+
+void FilterThread::run(std::stop_token stop) {
+  std::vector<bus::Measurement> in, due;
+  auto deliver = [&] {
+    for (const auto& m : due) core_.take(m);
+    delivered_ += due.size();
+    due.clear();
+    core_.set_bus_stats({delivered_, queue_.overflow(), reorder_.reordered(), reorder_.late()});
+  };
+  bool open = true;
+  while (open && !stop.stop_requested()) {
+    open = queue_.pop_all(in, std::chrono::milliseconds(50));
+    for (auto& m : in) reorder_.add(std::move(m));
+    in.clear();
+    reorder_.release(due);
+    // The clock moves on even when nothing arrives: what is older than the window is due now.
+    reorder_.release_until(bus_now() - window_, due);
+    deliver();
+    core_.advance(bus_now() - window_);
+  }
+  reorder_.flush(due);
+  deliver();
+  final_ = core_.snapshot();
+  publisher_.publish(final_);
+}
+
+}  // namespace plans::daemon

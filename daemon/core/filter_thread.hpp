@@ -1,0 +1,48 @@
+// The one filter thread: it drains the bus queue, puts measurements in time order and runs the
+// FilterCore on them, publishing each snapshot. Live only (a replay runs the core directly).
+//
+// The bus clock live is CLOCK_MONOTONIC (steady_clock): a wall-clock jump changes nothing here.
+#pragma once
+
+#include <chrono>
+#include <memory>
+#include <thread>
+
+#include "bus/queue.hpp"
+#include "daemon/core/filter_core.hpp"
+
+namespace plans::daemon {
+
+bus::BusTime bus_time_of(std::chrono::steady_clock::time_point t);
+bus::BusTime bus_now();
+
+class FilterThread {
+ public:
+  FilterThread(CoreConfig config, const geomag::MagneticModel* model, const terrain::ElevationMap* map,
+               std::size_t queue_capacity, std::chrono::microseconds reorder_window,
+               bus::SnapshotPublisher& publisher, FilterCore::TrackSink on_track = {});
+  ~FilterThread();
+  FilterThread(const FilterThread&) = delete;
+  FilterThread& operator=(const FilterThread&) = delete;
+
+  // Producers push here (any thread). Never blocks; a full queue counts the drop.
+  bus::MeasurementQueue& queue() { return queue_; }
+  void start();
+  // Closes the queue, fuses what is left, publishes the final snapshot and joins.
+  void stop();
+  std::shared_ptr<const bus::Snapshot> final_snapshot() const { return final_; }
+
+ private:
+  void run(std::stop_token stop);
+
+  bus::MeasurementQueue queue_;
+  std::chrono::microseconds window_;
+  bus::SnapshotPublisher& publisher_;
+  FilterCore core_;
+  bus::Reorderer reorder_;
+  std::uint64_t delivered_ = 0;
+  std::shared_ptr<const bus::Snapshot> final_;
+  std::jthread thread_;
+};
+
+}  // namespace plans::daemon
