@@ -30,6 +30,17 @@ LateFixNavigator::LateFixNavigator(const NavigatorConfig& config, const geodesy:
   checkpoints_.push_back({start_time_s, nav_});
 }
 
+LateFixNavigator LateFixNavigator::resume(const NavigatorConfig& config, const NavigatorState& state,
+                                          double now_s, const geomag::MagneticModel* model,
+                                          const terrain::ElevationMap* map, const LateFixConfig& late) {
+  LateFixNavigator n(config, state.position, now_s, model, map, late);
+  n.nav_ = Navigator::resume(inner(config), state, now_s, model, map);
+  n.last_t_s_ = std::max(now_s, state.time_s);
+  n.checkpoints_.clear();
+  n.checkpoints_.push_back({n.last_t_s_, n.nav_});
+  return n;
+}
+
 void LateFixNavigator::apply(Navigator& nav, const Input& in) {
   const double t = in.t_s;
   std::visit(Overloaded{

@@ -37,6 +37,12 @@ class LateFixNavigator {
                    const geomag::MagneticModel* model, const terrain::ElevationMap* map,
                    const LateFixConfig& late = {});
 
+  // Resumes from a stored state (Navigator::resume).
+  static LateFixNavigator resume(const NavigatorConfig& config, const NavigatorState& state, double now_s,
+                                 const geomag::MagneticModel* model, const terrain::ElevationMap* map,
+                                 const LateFixConfig& late = {});
+  NavigatorState state() const { return nav_.state(); }
+
   void on_gyro(double t_s, double heading_rad, GyroMode unit_mode, bool fault = false);
   DrStepResult on_odometer(double t_s, const OdometerReading& reading, std::optional<double> pitch_rad = std::nullopt);
   void on_magnetic_heading(double t_s, double magnetic_heading_rad);

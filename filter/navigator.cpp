@@ -71,6 +71,41 @@ Navigator::Navigator(const NavigatorConfig& config, const geodesy::Position& sta
   refresh_staleness();
 }
 
+NavigatorState Navigator::state() const {
+  NavigatorState s;
+  s.time_s = now_s_;
+  s.position = dr_.position();
+  s.position.height_m = height_msl_m_;
+  s.heading_adjustment_rad = dr_.heading_adjustment_rad();
+  s.metres_per_pulse = dr_.metres_per_pulse();
+  s.mode = ekf_.mode();
+  s.x = ekf_.x();
+  s.P = ekf_.P();
+  s.height_msl_m = height_msl_m_;
+  s.heading_initialised = status_.heading_initialised;
+  return s;
+}
+
+Navigator Navigator::resume(const NavigatorConfig& config, const NavigatorState& state, double now_s,
+                            const geomag::MagneticModel* model, const terrain::ElevationMap* map) {
+  NavigatorConfig c = config;
+  c.initial_mode = state.mode;
+  c.heading_known_at_start = state.heading_initialised;
+  Navigator n(c, state.position, state.time_s, model, map);
+  DeadReckoningConfig dr = c.dr;
+  dr.metres_per_pulse = state.metres_per_pulse;
+  n.dr_ = DeadReckoner(dr, state.position, state.heading_adjustment_rad);
+  n.ekf_ = ErrorStateEkf(filter_mode(state.mode), state.x, state.P);
+  n.height_msl_m_ = state.height_msl_m;
+  n.status_.mode = n.ekf_.mode();
+  if (now_s > state.time_s) n.predict_to(now_s, 0.0, n.dr_.dr_heading_rad(0.0));
+  n.now_s_ = std::max(now_s, state.time_s);
+  n.last_map_baro_s_ = n.now_s_ - c.map_baro_interval_s;
+  n.last_dg_reset_s_ = n.now_s_;
+  n.refresh_staleness();
+  return n;
+}
+
 void Navigator::heard(Sensor s, double t_s) {
   status_.sensors[static_cast<std::size_t>(s)].last_s = t_s;
   refresh_staleness();

@@ -140,11 +140,31 @@ struct Solution {
   double sigma_north_m = 0, sigma_east_m = 0, sigma_height_m = 0, sigma_heading_rad = 0;
 };
 
+// What survives a restart (storage snapshots): the DR solution, the filter's state and covariance,
+// the corrections folded into the DR (heading adjustment, odometer scale), the gyro mode.
+struct NavigatorState {
+  double time_s = 0;                 // the navigator's clock when taken
+  geodesy::Position position;        // DR position; height_m above mean sea level
+  double heading_adjustment_rad = 0; // added to the gyro heading
+  double metres_per_pulse = 0;       // the odometer scale in use (nominal × every folded x̂6)
+  GyroMode mode = GyroMode::gyrocompass;  // the filter's mode (gyrocompass or directional)
+  StateVector x = StateVector::Zero();
+  StateMatrix P = StateMatrix::Zero();
+  double height_msl_m = 0;           // the best height (what the receiver is told)
+  bool heading_initialised = true;
+};
+
 class Navigator {
  public:
   // model and map may be null (no magnetic heading, no map); if given they must outlive the navigator.
   Navigator(const NavigatorConfig& config, const geodesy::Position& start, double start_time_s,
             const geomag::MagneticModel* model, const terrain::ElevationMap* map);
+  // Resumes from a stored state at now_s (≥ state.time_s): the covariance is propagated at rest over
+  // the gap with the process noise, so the uncertainty is honest (a DG gyro's heading error, for one,
+  // keeps growing while the daemon is down). The odometer's next reading is a new baseline.
+  static Navigator resume(const NavigatorConfig& config, const NavigatorState& state, double now_s,
+                          const geomag::MagneticModel* model, const terrain::ElevationMap* map);
+  NavigatorState state() const;
 
   // Gyro output: heading (rad, +cw from its north), the unit's mode and settle flag.
   void on_gyro(double t_s, double heading_rad, GyroMode unit_mode, bool fault = false);
