@@ -276,3 +276,54 @@ TEST(Reinitialise, ClearsCorrelationsAndSetsTheVariance) {
 
 }  // namespace
 }  // namespace plans::nav
+
+namespace plans::nav {
+namespace {
+
+// The robustness comparison of docs/filter-tuning.md: position σ of 100 km (a cold start) against
+// 1 cm measurements, 200 times, with the heading coupled in. In double precision neither form loses
+// positive definiteness here (measured: smallest correlation eigenvalue 2e-12 for both); the short
+// form (I − KH)P drifts from symmetry (2.9e-7 m² here) where Joseph's symmetrised form does not.
+// Joseph is kept for the guarantee that holds for any gain, at a cost that does not matter.
+TEST(Update, UnderExtremeDynamicRangeJosephStaysSymmetricAndPositiveDefinite) {
+  StateVector sd;
+  sd << 50, 100, 0.05, 5e-6, 0.5, 0.01, 1e5, 1e5;
+  StateMatrix p0 = sd.cwiseAbs2().asDiagonal();
+  p0(kNorth, kGyroHeading) = p0(kGyroHeading, kNorth) = 0.999 * sd(kNorth) * sd(kGyroHeading);
+  ErrorStateEkf joseph(GyroMode::directional, StateVector::Zero(), p0);
+  StateMatrix short_form = p0;
+  const ProcessModel model;
+  double short_min = 1e300, joseph_min = 1e300, short_asym = 0;
+  for (int i = 0; i < 200; ++i) {
+    MeasurementRow h = MeasurementRow::Zero();
+    h(i % 2 == 0 ? kNorth : kEast) = 1.0;
+    h(kGyroHeading) = 1e4;  // a velocity-like coupling, S·dt = 10 km
+    const double r = 1e-4;
+    const auto k = (short_form * h.transpose() / (h * short_form * h.transpose() + r)).eval();
+    short_form = (StateMatrix::Identity() - k * h) * short_form;
+    joseph.update(0.0, h, r, 0.0);
+    // Scale-free: the smallest eigenvalue of the correlation matrix (1 for independent states, 0 for
+    // a singular covariance, negative when it is no longer a covariance at all).
+    const auto correlation = [](const StateMatrix& m) {
+      const StateVector d = m.diagonal().cwiseAbs().cwiseSqrt().cwiseInverse();
+      return StateMatrix(d.asDiagonal() * (0.5 * (m + m.transpose())) * d.asDiagonal());
+    };
+    const Eigen::SelfAdjointEigenSolver<StateMatrix> es(correlation(short_form));
+    const Eigen::SelfAdjointEigenSolver<StateMatrix> ej(correlation(joseph.P()));
+    short_min = std::min({short_min, es.eigenvalues().minCoeff(), short_form.diagonal().minCoeff()});
+    joseph_min = std::min({joseph_min, ej.eigenvalues().minCoeff(), joseph.P().diagonal().minCoeff()});
+    short_asym = std::max(short_asym, (short_form - short_form.transpose()).cwiseAbs().maxCoeff());
+    joseph.predict(1.0, {10.0, 0.3}, model);
+    short_form = joseph.transition(1.0, {10.0, 0.3}, model) * short_form *
+                     joseph.transition(1.0, {10.0, 0.3}, model).transpose() +
+                 StateMatrix(joseph.process_noise(1.0, model).asDiagonal());
+  }
+  std::printf("smallest eigenvalue: short form %.3g, Joseph %.3g; short-form asymmetry %.3g\n", short_min,
+              joseph_min, short_asym);
+  EXPECT_GT(joseph_min, 0.0);
+  // Joseph's asymmetry is what one prediction's rounding leaves (2e-12), five orders below the short form's.
+  EXPECT_LT((joseph.P() - joseph.P().transpose()).cwiseAbs().maxCoeff(), 1e-4 * short_asym);
+}
+
+}  // namespace
+}  // namespace plans::nav

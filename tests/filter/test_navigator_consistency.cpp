@@ -112,11 +112,12 @@ TEST(NavigatorConsistency, GnssPositionAndVelocityAreConsistentWithAFineOdometer
   EXPECT_EQ(outside(hdg, mean_nees_band(kGnssRuns, 1)), "");
 }
 
-// KNOWN ISSUE: with the default TRIO odometer (0.2094 m/pulse) z9/z10 see the DR speed over the 2 s
-// speed window, still quantised to 0.1 m/s steps, comparable to σv = 0.1 m/s; the quantisation is
-// added to R as (mpp/window)²/6, which is not quite enough at the last checkpoint (2.83 against the
-// band's 2.78, N = 30; it was 3.0–7.0 with the 0.25 s speed).
-TEST(NavigatorConsistency, KnownIssueGnssVelocityWithTheCoarseOdometer) {
+// With the default TRIO odometer (0.2094 m/pulse) z9/z10 see the DR speed over the 2 s speed
+// window, still quantised to 0.1 m/s steps, comparable to σv = 0.1 m/s; the quantisation is added to
+// R as (mpp/window)²/6. It is the tightest of these cases: 2.76 at the last checkpoint against the
+// band's 2.78 (N = 30; it was 3.0–7.0 with the 0.25 s speed, and 2.83 with T5 = 1 h before the
+// simulator settled T5 = 12 h).
+TEST(NavigatorConsistency, GnssVelocityWithTheCoarseOdometerIsConsistent) {
   constexpr int runs = 30;
   GnssScenario s;
   s.duration_s = 1800;
@@ -124,8 +125,7 @@ TEST(NavigatorConsistency, KnownIssueGnssVelocityWithTheCoarseOdometer) {
   s.checkpoints_s = {300, 915, 1800};
   const auto pos = means(s.checkpoints_s, monte_carlo(s, runs, 4000), &Nees::position);
   print("GNSS position + velocity, TRIO, position NEES", pos, mean_nees_band(runs, 2));
-  const std::string bad = outside(pos, mean_nees_band(runs, 2));
-  if (!bad.empty()) GTEST_SKIP() << "KNOWN ISSUE, odometer speed quantisation in z9/z10: " << bad;
+  EXPECT_EQ(outside(pos, mean_nees_band(runs, 2)), "");
 }
 
 TEST(NavigatorConsistency, TransitFixesInDirectionalGyroModeAreConsistentWithAFineOdometer) {
