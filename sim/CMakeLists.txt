@@ -3,7 +3,7 @@
 file(GLOB PLANS_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(plans_sim STATIC ${PLANS_SIM_SOURCES})
 target_include_directories(plans_sim PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(plans_sim PUBLIC plans_filter plans_geodata)
+target_link_libraries(plans_sim PUBLIC plans_filter plans_geodata plans_can plans_nmea)
 plans_warnings(plans_sim)
 
 file(GLOB PLANS_SIM_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)

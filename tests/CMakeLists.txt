@@ -26,6 +26,7 @@ endfunction()
 plans_add_tests(filter LIBS plans_filter)
 plans_add_tests(geodata LIBS plans_geodata GDAL::GDAL)  # the tests write rasters with GDAL
 plans_add_tests(sim LIBS plans_sim)
+add_dependencies(sim_test_record plans-sim)  # it runs the program
 plans_add_tests(bus LIBS plans_bus)
 plans_add_tests(daemon LIBS plans_daemon)
 # Bridge and edge tests: one folder per library, present once the library is.

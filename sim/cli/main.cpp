@@ -20,7 +20,7 @@ Commands:
   montecarlo   seeded runs of a scenario: RMS errors, containment of the 95 % ellipse, NEES
   accuracy     the report's four scenarios side by side with the report's table; writes the
                table and SVG plots into docs/accuracy.md and docs/accuracy/
-  record       write a session (can.log, nmea.log, truth.csv) for plansd --replay
+  record       write a session (can.log, nmea.log, truth.csv, session.toml) for plansd --replay
 
 Run 'plans-sim COMMAND --help' for the options of a command.
 Shipped data (magnetic models, elevation) is found in $PLANS_DATA_DIR, beside the program
@@ -48,6 +48,7 @@ int main(int argc, char** argv) {
       {"scenarios", cli::run_scenarios, cli::scenarios_help},
       {"montecarlo", cli::run_montecarlo, cli::montecarlo_help},
       {"accuracy", cli::run_accuracy, cli::accuracy_help},
+      {"record", cli::run_record, cli::record_help},
   };
   for (const auto& c : commands) {
     if (args[0] != c.name) continue;

@@ -1,0 +1,197 @@
+#include "daemon/plansd/live.hpp"
+
+#include <signal.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "api/server.hpp"
+#include "bridges/nmea/encoder.hpp"
+#include "bridges/serial/serial_link.hpp"
+#include "bridges/socketcan/can_receiver.hpp"
+#include "daemon/core/filter_thread.hpp"
+#include "daemon/core/ingest.hpp"
+#include "daemon/core/recorder.hpp"
+#include "daemon/core/systemd.hpp"
+#include "daemon/plansd/setup.hpp"
+
+namespace plans::plansd {
+
+namespace {
+
+using geodesy::deg;
+
+std::chrono::microseconds utc_now() {
+  return std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch());
+}
+
+std::string status_line(const bus::Snapshot* s) {
+  if (s == nullptr || !s->initialised) return "waiting for a start position";
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "%s: %.5f %.5f, heading %.1f deg, %.1f km/h, sigma %.0f m",
+                std::string(bus::name(s->health)).c_str(), s->solution.position.lat_rad / deg,
+                s->solution.position.lon_rad / deg, s->solution.heading_rad / deg, s->solution.speed_mps * 3.6,
+                std::hypot(s->solution.sigma_north_m, s->solution.sigma_east_m));
+  return buf;
+}
+
+// $PPLVH from the snapshot: the filter's velocity and height, stamped with the solution's UTC.
+std::optional<std::string> aiding_sentence(const bus::Snapshot& s) {
+  if (!s.initialised || !s.time) return std::nullopt;
+  const auto day = std::chrono::floor<std::chrono::days>(*s.time);
+  nmea::Plvh v;
+  v.time_of_day_s = std::chrono::duration<double>(*s.time - day).count();
+  v.vn_mps = s.aiding.vn_mps;
+  v.ve_mps = s.aiding.ve_mps;
+  v.alt_msl_m = s.aiding.height_msl_m;
+  return nmea::encode(v);
+}
+
+}  // namespace
+
+int run_live(const config::DaemonConfig& c, daemon::Logger& log) {
+  // Signals are taken synchronously by this thread; every other thread inherits them blocked.
+  sigset_t signals;
+  sigemptyset(&signals);
+  for (int s : {SIGTERM, SIGINT, SIGHUP}) sigaddset(&signals, s);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+
+  daemon::Notifier notifier;
+  const auto data = load_data(c);
+  log.info("magnetic model " + data->model.name() + ", elevation map with " +
+           std::to_string(data->map.tiles().size()) + " tiles");
+  std::unique_ptr<daemon::SessionRecorder> recorder;
+  if (!c.record.dir.empty()) {
+    recorder = std::make_unique<daemon::SessionRecorder>(c.record.dir, c.can.interface);
+    log.notice("recording the raw traffic into " + c.record.dir.string());
+  }
+
+  bus::SnapshotPublisher publisher;
+  daemon::FilterThread filter(core_config(c), &data->model, &data->map, c.bus.queue_capacity,
+                              std::chrono::microseconds(std::llround(c.bus.reorder_window_s * 1e6)), publisher);
+  filter.start();
+
+  std::unique_ptr<socketcan::CanReceiver> can;
+  if (c.can.enabled) {
+    socketcan::ReceiverConfig rc;
+    rc.socket.interface = c.can.interface;
+    for (std::uint32_t i = 0; i < 6; ++i) rc.socket.ids.push_back({c.can.base_id + i, false});
+    rc.backoff.initial = std::chrono::milliseconds(c.can.reopen_backoff_initial_ms);
+    rc.backoff.max = std::chrono::milliseconds(c.can.reopen_backoff_max_ms);
+    auto ingest = std::make_shared<daemon::CanIngest>(can::Layout(c.can.base_id));
+    auto scratch = std::make_shared<std::vector<bus::Measurement>>();
+    can = std::make_unique<socketcan::CanReceiver>(
+        rc,
+        [&filter, &recorder, ingest, scratch](const socketcan::ReceivedFrame& f) {
+          if (recorder) {
+            const auto when = f.kernel_time ? std::chrono::duration_cast<std::chrono::microseconds>(
+                                                  f.kernel_time->time_since_epoch())
+                                            : utc_now();
+            recorder->can(when, f.frame);
+          }
+          ingest->frame(daemon::bus_time_of(f.receive_time), f.frame, *scratch);
+          for (auto& m : *scratch) filter.queue().push(std::move(m));
+          scratch->clear();
+        },
+        [&log, ingest](const socketcan::ReceiverStatus& s) {
+          if (s.state == socketcan::LinkState::up) {
+            ingest->reset_counters();  // frames were lost while it was away: not the sensors' fault
+            log.notice("CAN " + s.interface + " up");
+          } else if (s.state == socketcan::LinkState::down) {
+            log.warning("CAN " + s.interface + " down: " + s.reason);
+          }
+        });
+    can->start();
+  }
+
+  std::unique_ptr<serial::SerialLink> receiver;
+  if (!c.receiver.device.empty()) {
+    serial::LinkConfig lc;
+    lc.port.device = c.receiver.device;
+    lc.port.baud_bps = static_cast<std::uint32_t>(c.receiver.baud);
+    auto ingest = std::make_shared<daemon::NmeaIngest>();
+    auto scratch = std::make_shared<std::vector<bus::Measurement>>();
+    auto lines = std::make_shared<std::vector<std::string>>();
+    receiver = std::make_unique<serial::SerialLink>(
+        lc,
+        [&filter, &recorder, ingest, scratch, lines](std::span<const std::byte> bytes,
+                                                     serial::MonotonicClock::time_point when) {
+          const std::string_view chunk(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+          ingest->bytes(daemon::bus_time_of(when), chunk, *scratch, recorder ? lines.get() : nullptr);
+          for (auto& m : *scratch) filter.queue().push(std::move(m));
+          scratch->clear();
+          if (recorder) {
+            const auto now = utc_now();
+            for (const auto& l : *lines) recorder->nmea(now, l);
+            lines->clear();
+          }
+        },
+        [&log](const serial::LinkStatus& s) {
+          if (s.state == serial::LinkState::connected) log.notice("receiver " + s.device + " connected");
+          if (s.state == serial::LinkState::disconnected) log.warning("receiver " + s.device + ": " + s.reason);
+        });
+    receiver->start();
+  }
+
+  std::unique_ptr<api::ApiServer> server;
+  if (c.api.enabled) {
+    server = std::make_unique<api::ApiServer>(api::ApiConfig{c.api.listen.host, c.api.listen.port}, publisher);
+    server->start();
+    log.info("API listening on " + config::format_listen_address(c.api.listen) + " (port " +
+             std::to_string(server->port()) + ")");
+  }
+
+  notifier.ready("started");
+  log.notice("plansd started");
+  const auto watchdog = notifier.watchdog_interval();
+  auto tick = std::chrono::milliseconds(1000);
+  if (watchdog) tick = std::min(tick, std::chrono::duration_cast<std::chrono::milliseconds>(*watchdog / 3));
+  int exit_status = 0;
+  auto last_status = std::chrono::steady_clock::now() - std::chrono::hours(1);
+  for (;;) {
+    const timespec timeout{static_cast<time_t>(tick.count() / 1000), static_cast<long>(tick.count() % 1000) * 1000000L};
+    siginfo_t info{};
+    const int sig = sigtimedwait(&signals, &info, &timeout);
+    if (sig == SIGTERM || sig == SIGINT) {
+      log.notice(std::string("stopping on ") + (sig == SIGTERM ? "SIGTERM" : "SIGINT"));
+      break;
+    }
+    if (sig == SIGHUP) {
+      notifier.reloading();
+      if (recorder) {
+        try {
+          recorder->reopen();
+          log.notice("SIGHUP: recording files reopened");
+        } catch (const std::exception& e) {
+          log.err(std::string("SIGHUP: ") + e.what());
+        }
+      } else {
+        log.notice("SIGHUP: nothing to reopen");
+      }
+      notifier.ready("reloaded");
+    }
+    const auto snap = publisher.latest();
+    if (receiver && c.receiver.aiding && snap) {
+      if (auto line = aiding_sentence(*snap)) receiver->write_line(*line);
+    }
+    notifier.watchdog();
+    if (std::chrono::steady_clock::now() - last_status >= std::chrono::seconds(10)) {
+      last_status = std::chrono::steady_clock::now();
+      notifier.status(status_line(snap.get()));
+    }
+  }
+  notifier.stopping();
+  if (server) server->stop();
+  if (can) can->stop();
+  if (receiver) receiver->stop();
+  filter.stop();
+  log.notice("final state: " + status_line(filter.final_snapshot().get()));
+  return exit_status;
+}
+
+}  // namespace plans::plansd

@@ -1,0 +1,187 @@
+// plansd: the PLANS navigation daemon.
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "daemon/config/config.hpp"
+#include "daemon/core/log.hpp"
+#include "daemon/core/replay.hpp"
+#include "daemon/plansd/live.hpp"
+#include "daemon/plansd/setup.hpp"
+
+namespace {
+
+constexpr const char* kUsage = R"(usage: plansd [--config FILE] [--record DIR] [--listen HOST:PORT]
+       plansd --replay DIR [--config FILE] [--track-csv FILE]
+       plansd --check-config FILE
+       plansd --print-config [--config FILE]
+
+The PLANS navigation daemon: dead reckoning from the gyro and odometer (SocketCAN), blended with the
+flux valve, barometer, elevation map and satellite fixes (serial NMEA receiver) by an 8-state
+extended Kalman filter; the solution is served over HTTP/JSON (default 127.0.0.1:8947, /api/v1).
+
+  --config FILE       configuration (TOML; every key and default: /etc/plans/plansd.toml).
+                      Default /etc/plans/plansd.toml when it exists, else the built-in defaults.
+  --record DIR        also write the raw traffic to DIR/can.log and DIR/nmea.log (replayable)
+  --listen HOST:PORT  the API's address, overriding [api] listen
+  --replay DIR        run a recorded session (DIR/can.log, DIR/nmea.log; DIR/session.toml is read as
+                      the configuration when --config is not given) as fast as the CPU allows, then
+                      exit; prints a summary on stderr
+  --track-csv FILE    with --replay: write the fused 1 Hz track as CSV ("-" for stdout)
+  --check-config FILE validate the configuration and exit (0 valid, 1 invalid: every error listed)
+  --print-config      print the effective configuration as TOML and exit
+  --help, --version
+
+Signals: SIGTERM/SIGINT stop gracefully; SIGHUP reopens the recording's files.
+Logs go to stderr with syslog priority prefixes (journald shows the levels).
+Exit status: 0 done, 1 failed (bad configuration, data or input), 2 bad usage.
+)";
+
+struct Options {
+  std::optional<std::filesystem::path> config, record, replay, track_csv, check;
+  std::optional<std::string> listen;
+  bool print_config = false;
+};
+
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+Options parse(const std::vector<std::string>& args) {
+  Options o;
+  const std::map<std::string, std::optional<std::filesystem::path> Options::*> paths{
+      {"--config", &Options::config}, {"--record", &Options::record}, {"--replay", &Options::replay},
+      {"--track-csv", &Options::track_csv}, {"--check-config", &Options::check}};
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (a == "--print-config") {
+      o.print_config = true;
+      continue;
+    }
+    const bool is_listen = a == "--listen";
+    const auto p = paths.find(a);
+    if (p == paths.end() && !is_listen) throw UsageError("unknown option '" + a + "'");
+    if (i + 1 >= args.size() || args[i + 1].empty()) throw UsageError(a + " needs a value");
+    if (is_listen) {
+      o.listen = args[++i];
+    } else {
+      if (o.*(p->second)) throw UsageError(a + " given twice");
+      o.*(p->second) = std::filesystem::path(args[++i]);
+    }
+  }
+  if (o.track_csv && !o.replay) throw UsageError("--track-csv needs --replay");
+  if (o.check && (o.replay || o.record || o.print_config)) throw UsageError("--check-config stands alone");
+  if (o.replay && o.record) throw UsageError("--record and --replay exclude each other");
+  return o;
+}
+
+plans::config::DaemonConfig configuration(const Options& o) {
+  namespace fs = std::filesystem;
+  std::optional<fs::path> file = o.config;
+  if (!file && o.replay && fs::exists(*o.replay / "session.toml")) file = *o.replay / "session.toml";
+  if (!file && !o.replay && fs::exists("/etc/plans/plansd.toml")) file = "/etc/plans/plansd.toml";
+  auto c = file ? plans::config::load_config(*file) : plans::config::default_config();
+  if (o.listen) c.api.listen = plans::config::parse_listen_address(*o.listen);
+  if (o.record) c.record.dir = *o.record;
+  return c;
+}
+
+int replay(const Options& o, const plans::config::DaemonConfig& c, plans::daemon::Logger& log) {
+  using namespace plans;
+  const auto data = plansd::load_data(c);
+  std::ofstream file;
+  std::ostream* csv = nullptr;
+  if (o.track_csv) {
+    if (*o.track_csv == "-") {
+      csv = &std::cout;
+    } else {
+      file.open(*o.track_csv);
+      if (!file) throw std::runtime_error("cannot write " + o.track_csv->string());
+      csv = &file;
+    }
+    *csv << daemon::track_csv_header() << "\n";
+  }
+  daemon::ReplayOptions ro;
+  ro.dir = *o.replay;
+  ro.core = plansd::core_config(c);
+  ro.layout = can::Layout(c.can.base_id);
+  ro.reorder_window = std::chrono::microseconds(std::llround(c.bus.reorder_window_s * 1e6));
+  ro.model = &data->model;
+  ro.map = &data->map;
+  if (csv) ro.on_track = [csv](const daemon::TrackPoint& p) { *csv << daemon::track_csv_line(p) << "\n"; };
+  const auto r = daemon::replay(ro);
+  if (csv) csv->flush();
+  for (const auto& bad : r.bad_lines) log.warning(bad);
+  char summary[320];
+  std::snprintf(summary, sizeof summary,
+                "replayed %s: %llu CAN frames, %llu NMEA lines, %.0f s of session in %.2f s (%.0fx real time)",
+                o.replay->string().c_str(), static_cast<unsigned long long>(r.can_lines),
+                static_cast<unsigned long long>(r.nmea_lines), r.session_s, r.wall_s,
+                r.wall_s > 0 ? r.session_s / r.wall_s : 0.0);
+  log.notice(summary);
+  if (r.final_snapshot && r.final_snapshot->initialised) {
+    const auto& s = *r.final_snapshot;
+    std::snprintf(summary, sizeof summary, "final: %.6f %.6f, heading %.2f deg, sigma %.0f/%.0f m, %s",
+                  s.solution.position.lat_rad / geodesy::deg, s.solution.position.lon_rad / geodesy::deg,
+                  s.solution.heading_rad / geodesy::deg, s.solution.sigma_north_m, s.solution.sigma_east_m,
+                  std::string(bus::name(s.health)).c_str());
+    log.notice(summary);
+  } else {
+    log.warning("the filter never started: no start position in the configuration and no fix in the session");
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace plans;
+  const std::vector<std::string> args(argv + 1, argv + argc);
+  for (const auto& a : args) {
+    if (a == "--help" || a == "-h") {
+      std::cout << kUsage;
+      return 0;
+    }
+    if (a == "--version") {
+      std::cout << "plansd " PLANS_VERSION "\n";
+      return 0;
+    }
+  }
+  daemon::Logger log(std::cerr);
+  Options o;
+  try {
+    o = parse(args);
+  } catch (const UsageError& e) {
+    std::cerr << "plansd: " << e.what() << "\n(see 'plansd --help')\n";
+    return 2;
+  }
+  try {
+    if (o.check) {
+      config::load_config(*o.check);
+      std::cout << o.check->string() << ": valid\n";
+      return 0;
+    }
+    const auto c = configuration(o);
+    if (o.print_config) {
+      std::cout << config::to_toml(c);
+      return 0;
+    }
+    // config's levels run debug … err from 0; syslog's priorities run err = 3 … debug = 7.
+    log.set_threshold(static_cast<daemon::Level>(7 - static_cast<int>(c.log.level)));
+    if (o.replay) return replay(o, c, log);
+    return plansd::run_live(c, log);
+  } catch (const config::ConfigError& e) {
+    std::cerr << e.what() << (std::string(e.what()).ends_with("\n") ? "" : "\n");
+    return 1;
+  } catch (const std::exception& e) {
+    log.err(std::string("plansd: ") + e.what());
+    return 1;
+  }
+}
