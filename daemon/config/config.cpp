@@ -24,18 +24,23 @@ ConfigError::ConfigError(std::vector<std::string> errors)
 
 std::string_view name(LogLevel level) {
   switch (level) {
-    case LogLevel::debug: return "debug";
-    case LogLevel::info: return "info";
-    case LogLevel::notice: return "notice";
-    case LogLevel::warning: return "warning";
-    case LogLevel::err: return "err";
+    case LogLevel::debug:
+      return "debug";
+    case LogLevel::info:
+      return "info";
+    case LogLevel::notice:
+      return "notice";
+    case LogLevel::warning:
+      return "warning";
+    case LogLevel::err:
+      return "err";
   }
   return "?";
 }
 
 bool operator==(const FilterConfig& a, const FilterConfig& b) {
-  const bool same_start = a.start.has_value() == b.start.has_value() &&
-                          (!a.start || detail::same(*a.start, *b.start));
+  const bool same_start =
+      a.start.has_value() == b.start.has_value() && (!a.start || detail::same(*a.start, *b.start));
   return detail::same(a.navigator, b.navigator) && a.magnetic_model == b.magnetic_model &&
          same_start && a.late_fix.checkpoint_interval_s == b.late_fix.checkpoint_interval_s;
 }

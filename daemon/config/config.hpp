@@ -1,11 +1,11 @@
 // plansd's configuration: the typed values of /etc/plans/plansd.toml (INTERFACES.md "Files").
 //
-// Every member is a plain value with its unit in its name (or SI). The TOML file uses the same names
-// except where a unit is converted: angles are written in degrees (`_deg`, `_deg_per_h`) and held
-// here in radians (`_rad`, `_rad_per_s`), and a Markov process is written as its correlation time and
-// 1σ ({ tau_s = …, sigma_m|sigma_deg|sigma_deg_per_h|sigma = … }) and held as nav::Markov's variance.
-// etc/plansd.toml documents every key with its default, range and source; default_config() is the
-// same set of values (a test holds them equal).
+// Every member is a plain value with its unit in its name (or SI). The TOML file uses the same
+// names except where a unit is converted: angles are written in degrees (`_deg`, `_deg_per_h`) and
+// held here in radians (`_rad`, `_rad_per_s`), and a Markov process is written as its correlation
+// time and 1σ ({ tau_s = …, sigma_m|sigma_deg|sigma_deg_per_h|sigma = … }) and held as
+// nav::Markov's variance. etc/plansd.toml documents every key with its default, range and source;
+// default_config() is the same set of values (a test holds them equal).
 //
 // Parsing is strict: an unknown key or table, a wrong type or a value out of range is an error, and
 // all errors of a file are collected and reported together (ConfigError), one per line, each as
@@ -57,8 +57,8 @@ struct FilterConfig {
   nav::NavigatorConfig navigator;
   // The magnetic model by geodata's name: "wmm2025", "wmm2020" or "igrf14".
   std::string magnetic_model = "wmm2025";
-  // Where the vehicle starts: geodetic WGS84 lat/lon (rad), height above mean sea level (m). Absent:
-  // the daemon waits for the first GNSS or Transit fix.
+  // Where the vehicle starts: geodetic WGS84 lat/lon (rad), height above mean sea level (m).
+  // Absent: the daemon waits for the first GNSS or Transit fix.
   std::optional<geodesy::Position> start;
   nav::LateFixConfig late_fix;  // [filter] late_fix_checkpoint_s = late_fix.checkpoint_interval_s
   // Compares every field of the navigator, the fields that are not configurable included.
@@ -68,7 +68,7 @@ struct FilterConfig {
 // [bus] The measurement queue between the bridges and the filter thread.
 struct BusConfig {
   std::size_t queue_capacity = 4096;  // measurements, in [1, 16777216]; a full queue drops new ones
-  double reorder_window_s = 0.5;      // how long a measurement waits for earlier ones, s, in [0, 60]
+  double reorder_window_s = 0.5;  // how long a measurement waits for earlier ones, s, in [0, 60]
   bool operator==(const BusConfig&) const = default;
 };
 
@@ -90,7 +90,7 @@ struct ApiConfig {
 // [storage] SQLite persistence (WAL).
 struct StorageConfig {
   std::filesystem::path database = "/var/lib/plans/plans.db";  // not empty
-  double track_interval_s = 1.0;      // one track row per this, s, > 0
+  double track_interval_s = 1.0;                               // one track row per this, s, > 0
   double snapshot_interval_s = 60.0;  // state and covariance saved every this, s, > 0
   double resume_max_age_s = 3600.0;   // a saved state older than this at start is not resumed, s
   int retention_days = 30;            // track rows older than this are deleted, ≥ 1

@@ -17,7 +17,8 @@ std::string shortest(double v) {
   return s;
 }
 
-std::string exact_decimal(double target, double guess, const std::function<double(double)>& convert) {
+std::string exact_decimal(double target, double guess,
+                          const std::function<double(double)>& convert) {
   if (!std::isfinite(guess)) return shortest(guess);
   // The decimal that converts exactly is guess or one of its nearest neighbours: convert is a
   // multiplication, which moves a value by at most a few units in the last place.
@@ -47,11 +48,21 @@ std::string toml_string(std::string_view s) {
   for (const char ch : s) {
     const auto c = static_cast<unsigned char>(ch);
     switch (ch) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      case '\r': out += "\\r"; break;
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
       default:
         if (c < 0x20 || c == 0x7F) {
           char buf[8];

@@ -12,9 +12,10 @@ namespace plans::config::detail {
 std::string shortest(double v);
 
 // The shortest decimal d near guess for which convert(d) == target exactly (a value held in radians
-// written in degrees: the file's 0.2 must read back as the struct's 0.2·deg to the last bit). When no
-// decimal near guess converts exactly, the shortest form of guess.
-std::string exact_decimal(double target, double guess, const std::function<double(double)>& convert);
+// written in degrees: the file's 0.2 must read back as the struct's 0.2·deg to the last bit). When
+// no decimal near guess converts exactly, the shortest form of guess.
+std::string exact_decimal(double target, double guess,
+                          const std::function<double(double)>& convert);
 
 // A TOML basic string: quoted, with \", \\ and control characters escaped.
 std::string toml_string(std::string_view s);

@@ -14,10 +14,8 @@ namespace plans::config::detail {
 
 inline bool same(const std::string& a, const std::string& b) { return a == b; }
 template <class E>
-  requires std::is_enum_v<E>
-bool same(E a, E b) {
-  return a == b;
-}
+requires std::is_enum_v<E>
+bool same(E a, E b) { return a == b; }
 bool same(const geodesy::Ellipsoid& a, const geodesy::Ellipsoid& b);
 bool same(const atmosphere::StandardAtmosphere& a, const atmosphere::StandardAtmosphere& b);
 bool same(const geodesy::Position& a, const geodesy::Position& b);

@@ -22,7 +22,9 @@ bool ipv6(const std::string& host) {
   return inet_pton(AF_INET6, host.c_str(), &a) == 1;
 }
 
-bool alnum(char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9'); }
+bool alnum(char c) {
+  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9');
+}
 
 // RFC 1123 host name: dot-separated labels of 1–63 letters, digits and inner hyphens, ≤ 253 in all.
 bool host_name(std::string_view host) {
@@ -32,7 +34,8 @@ bool host_name(std::string_view host) {
     std::size_t end = host.find('.', begin);
     if (end == std::string_view::npos) end = host.size();
     const std::string_view label = host.substr(begin, end - begin);
-    if (label.empty() || label.size() > 63 || label.front() == '-' || label.back() == '-') return false;
+    if (label.empty() || label.size() > 63 || label.front() == '-' || label.back() == '-')
+      return false;
     for (const char c : label) {
       if (!alnum(c) && c != '-') return false;
     }
@@ -68,7 +71,8 @@ ListenAddress parse_listen_address(std::string_view text) {
   std::string_view port;
   if (!text.empty() && text.front() == '[') {
     const std::size_t close = text.find(']');
-    if (close == std::string_view::npos) throw std::invalid_argument("no ']' after the IPv6 address");
+    if (close == std::string_view::npos)
+      throw std::invalid_argument("no ']' after the IPv6 address");
     address.host = std::string(text.substr(1, close - 1));
     if (!ipv6(address.host)) {
       throw std::invalid_argument("'" + address.host + "' is not an IPv6 address");

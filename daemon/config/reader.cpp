@@ -21,16 +21,26 @@ namespace {
 // How the user wrote a value, for "got …".
 std::string found(const toml::node& n, bool hex = false) {
   switch (n.type()) {
-    case toml::node_type::string: return toml_string(n.as_string()->get());
-    case toml::node_type::integer: return format_integer(n.as_integer()->get(), hex);
-    case toml::node_type::floating_point: return shortest(n.as_floating_point()->get());
-    case toml::node_type::boolean: return n.as_boolean()->get() ? "true" : "false";
-    case toml::node_type::table: return "a table";
-    case toml::node_type::array: return "an array";
-    case toml::node_type::date: return "a date";
-    case toml::node_type::time: return "a time";
-    case toml::node_type::date_time: return "a date-time";
-    case toml::node_type::none: break;
+    case toml::node_type::string:
+      return toml_string(n.as_string()->get());
+    case toml::node_type::integer:
+      return format_integer(n.as_integer()->get(), hex);
+    case toml::node_type::floating_point:
+      return shortest(n.as_floating_point()->get());
+    case toml::node_type::boolean:
+      return n.as_boolean()->get() ? "true" : "false";
+    case toml::node_type::table:
+      return "a table";
+    case toml::node_type::array:
+      return "an array";
+    case toml::node_type::date:
+      return "a date";
+    case toml::node_type::time:
+      return "a time";
+    case toml::node_type::date_time:
+      return "a date-time";
+    case toml::node_type::none:
+      break;
   }
   return "nothing";
 }
@@ -62,9 +72,7 @@ class Reader final : public Visitor {
     frames_.pop_back();
     std::stable_sort(errors_.begin(), errors_.end(), [](const Error& a, const Error& b) {
       // Errors without a position (line 0) last.
-      const auto key = [](const Error& e) {
-        return std::tuple(e.line == 0, e.line, e.column);
-      };
+      const auto key = [](const Error& e) { return std::tuple(e.line == 0, e.line, e.column); };
       return key(a) < key(b);
     });
     std::vector<std::string> out;
@@ -73,17 +81,12 @@ class Reader final : public Visitor {
   }
 
   void table(std::string_view key, const std::function<void()>& body) override {
-    const auto f = lookup(key);
-    if (!f) return;
-    const toml::table* t = f->node->as_table();
-    if (t == nullptr) {
-      error(f->where, key, "expected a table, got " + found(*f->node));
-      return;
-    }
-    enter(key, *t, body);
+    bool present = false;
+    optional_table(key, present, body);
   }
 
-  void optional_table(std::string_view key, bool& present, const std::function<void()>& body) override {
+  void optional_table(std::string_view key, bool& present,
+                      const std::function<void()>& body) override {
     present = false;
     const auto f = lookup(key);
     if (!f) return;
@@ -139,7 +142,8 @@ class Reader final : public Visitor {
     if (!f) return;
     const auto* s = f->node->as_string();
     if (s == nullptr) {
-      error(f->where, key, "expected a string: " + std::string(expected) + ", got " + found(*f->node));
+      error(f->where, key,
+            "expected a string: " + std::string(expected) + ", got " + found(*f->node));
       return;
     }
     if (check) {
@@ -166,7 +170,8 @@ class Reader final : public Visitor {
     }
     std::string message = "expected " + list(names) + ", got " + found(*f->node);
     if (const auto* s = f->node->as_string()) {
-      if (const auto near = closest(s->get(), names)) message += "; did you mean '" + std::string(*near) + "'?";
+      if (const auto near = closest(s->get(), names))
+        message += "; did you mean '" + std::string(*near) + "'?";
     }
     error(f->where, key, message);
   }
@@ -181,12 +186,14 @@ class Reader final : public Visitor {
     if (!std::isnan(sigma)) value.variance = markov_variance(sigma, unit);
   }
 
-  void check(bool ok, std::initializer_list<std::string_view> keys, std::string_view message) override {
+  void check(bool ok, std::initializer_list<std::string_view> keys,
+             std::string_view message) override {
     if (ok) return;
     std::optional<std::pair<std::string, toml::source_position>> last;
     for (const std::string_view k : keys) {
       const std::string d = dotted(k);
-      if (failed_.count(d) != 0) return;  // already reported: the value is the default, not the user's
+      if (failed_.count(d) != 0)
+        return;  // already reported: the value is the default, not the user's
       const auto it = seen_.find(d);
       if (it != seen_.end() && (!last || std::tie(it->second.line, it->second.column) >
                                              std::tie(last->second.line, last->second.column))) {
@@ -242,7 +249,8 @@ class Reader final : public Visitor {
   void close(const Frame& frame) {
     for (const auto& [k, node] : *frame.table) {
       if (std::find(frame.known.begin(), frame.known.end(), k.str()) != frame.known.end()) continue;
-      const std::string d = frame.path.empty() ? std::string(k.str()) : frame.path + "." + std::string(k.str());
+      const std::string d =
+          frame.path.empty() ? std::string(k.str()) : frame.path + "." + std::string(k.str());
       std::string message = node.is_table() ? "unknown table" : "unknown key";
       if (const auto near = closest(k.str(), frame.known)) {
         message += "; did you mean '" + std::string(*near) + "'?";
@@ -261,7 +269,8 @@ class Reader final : public Visitor {
 
   void add(toml::source_position where, const std::string& key, std::string message) {
     std::string text = source_;
-    if (where.line != 0) text += ":" + std::to_string(where.line) + ":" + std::to_string(where.column);
+    if (where.line != 0)
+      text += ":" + std::to_string(where.line) + ":" + std::to_string(where.column);
     text += ": " + key + ": " + message;
     errors_.push_back({where.line, where.column, std::move(text)});
   }
@@ -270,7 +279,7 @@ class Reader final : public Visitor {
   std::vector<Frame> frames_;
   std::vector<Error> errors_;
   std::map<std::string, toml::source_position> seen_;  // dotted key → where the file sets it
-  std::set<std::string> failed_;                        // dotted keys already reported
+  std::set<std::string> failed_;                       // dotted keys already reported
 };
 
 }  // namespace
@@ -283,7 +292,8 @@ ReadResult read_config(std::string_view toml_text, std::string_view source_name)
   } catch (const toml::parse_error& e) {
     const toml::source_position where = e.source().begin;
     std::string text = std::string(source_name);
-    if (where.line != 0) text += ":" + std::to_string(where.line) + ":" + std::to_string(where.column);
+    if (where.line != 0)
+      text += ":" + std::to_string(where.line) + ":" + std::to_string(where.column);
     text += ": TOML syntax error: " + std::string(e.description());
     result.errors.push_back(std::move(text));
     return result;

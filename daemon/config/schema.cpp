@@ -76,8 +76,8 @@ namespace {
 IntRule ints(long long min, long long max) { return {min, max, {}, false}; }
 
 void can(Visitor& v, CanConfig& c) {
-  v.text("interface", c.interface, "a network interface name (1-15 characters, no '/', ':' or space)",
-         check_interface_name);
+  v.text("interface", c.interface,
+         "a network interface name (1-15 characters, no '/', ':' or space)", check_interface_name);
   // The six frames occupy base_id … base_id + 5 of the 11-bit identifier space.
   v.whole("base_id", c.base_id, IntRule{0, 0x7FF - 5, {}, true});
   v.boolean("enabled", c.enabled);
@@ -90,14 +90,15 @@ void can(Visitor& v, CanConfig& c) {
 
 void receiver(Visitor& v, ReceiverConfig& c) {
   v.text("device", c.device, "an absolute device path, or \"\" for no receiver", check_device_path);
-  v.whole("baud", c.baud, IntRule{0, 0, {4800, 9600, 19200, 38400, 57600, 115200, 230400, 460800}, false});
+  v.whole("baud", c.baud,
+          IntRule{0, 0, {4800, 9600, 19200, 38400, 57600, 115200, 230400, 460800}, false});
   v.boolean("aiding", c.aiding);
 }
 
 void dead_reckoning(Visitor& v, nav::DeadReckoningConfig& c) {
   v.number("metres_per_pulse", c.metres_per_pulse, positive());
-  static const std::array<Visitor::Named<geodesy::Ellipsoid>, 2> ellipsoids{{
-      {"wgs84", geodesy::Ellipsoid::wgs84()}, {"wgs72", geodesy::Ellipsoid::wgs72()}}};
+  static const std::array<Visitor::Named<geodesy::Ellipsoid>, 2> ellipsoids{
+      {{"wgs84", geodesy::Ellipsoid::wgs84()}, {"wgs72", geodesy::Ellipsoid::wgs72()}}};
   v.one_of("ellipsoid", c.ellipsoid, ellipsoids);
   v.number("max_interval_s", c.max_interval_s, positive());
   v.number("max_speed_mps", c.max_speed_mps, positive());
@@ -115,11 +116,11 @@ void process(Visitor& v, nav::ProcessModel& c) {
 
 void filter(Visitor& v, FilterConfig& f) {
   nav::NavigatorConfig& c = f.navigator;
-  static const std::array<Visitor::Named<std::string>, 3> models{{
-      {"wmm2025", "wmm2025"}, {"wmm2020", "wmm2020"}, {"igrf14", "igrf14"}}};
+  static const std::array<Visitor::Named<std::string>, 3> models{
+      {{"wmm2025", "wmm2025"}, {"wmm2020", "wmm2020"}, {"igrf14", "igrf14"}}};
   v.one_of("magnetic_model", f.magnetic_model, models);
-  static const std::array<Visitor::Named<nav::GyroMode>, 2> modes{{
-      {"gyrocompass", nav::GyroMode::gyrocompass}, {"directional", nav::GyroMode::directional}}};
+  static const std::array<Visitor::Named<nav::GyroMode>, 2> modes{
+      {{"gyrocompass", nav::GyroMode::gyrocompass}, {"directional", nav::GyroMode::directional}}};
   v.one_of("initial_mode", c.initial_mode, modes);
   v.boolean("heading_known_at_start", c.heading_known_at_start);
   v.number("late_fix_checkpoint_s", f.late_fix.checkpoint_interval_s, positive());
@@ -144,9 +145,9 @@ void filter(Visitor& v, FilterConfig& f) {
   v.number("field_refresh_m", c.field_refresh_m, positive());
   v.number("field_refresh_s", c.field_refresh_s, positive());
 
-  static const std::array<Visitor::Named<atmosphere::StandardAtmosphere>, 2> atmospheres{{
-      {"icao", atmosphere::StandardAtmosphere::icao()},
-      {"report_1986", atmosphere::StandardAtmosphere::report_1986()}}};
+  static const std::array<Visitor::Named<atmosphere::StandardAtmosphere>, 2> atmospheres{
+      {{"icao", atmosphere::StandardAtmosphere::icao()},
+       {"report_1986", atmosphere::StandardAtmosphere::report_1986()}}};
   v.one_of("atmosphere", c.atmosphere, atmospheres);
   v.number("map_baro_interval_s", c.map_baro_interval_s, positive());
   v.number("map_baro_white_sigma_m", c.map_baro_white_sigma_m, positive());
@@ -154,7 +155,8 @@ void filter(Visitor& v, FilterConfig& f) {
   v.number("gnss_sigma_per_vdop_m", c.gnss_sigma_per_vdop_m, positive());
 
   v.number("drift_interval_s", c.drift_interval_s, positive());
-  v.number("drift_rate_sigma_deg_per_h", c.drift_rate_sigma_rad_per_s, positive(), degrees_per_hour);
+  v.number("drift_rate_sigma_deg_per_h", c.drift_rate_sigma_rad_per_s, positive(),
+           degrees_per_hour);
 
   v.number("gnss_sigma_per_hdop_m", c.gnss_sigma_per_hdop_m, positive());
   v.number("gnss_velocity_sigma_mps", c.gnss_velocity_sigma_mps, positive());

@@ -12,6 +12,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "daemon/config/config.hpp"
 #include "daemon/config/equality.hpp"
@@ -58,7 +59,8 @@ struct IntRule {
 // Decimal, or 0x… hexadecimal (non-negative values only) as TOML writes it.
 std::string format_integer(long long v, bool hex);
 
-// Checks a string: nullopt if it is fine, else what is wrong with it ("" if `expected` says it all).
+// Checks a string: nullopt if it is fine, else what is wrong with it ("" if `expected` says it
+// all).
 using TextCheck = std::function<std::optional<std::string>(std::string_view)>;
 
 class Visitor {
@@ -77,7 +79,8 @@ class Visitor {
   virtual void text(std::string_view key, std::string& value, std::string_view expected,
                     const TextCheck& check) = 0;
   // index into names; −1 when the value has none (only a program can build such a value).
-  virtual void choice(std::string_view key, int& index, std::span<const std::string_view> names) = 0;
+  virtual void choice(std::string_view key, int& index,
+                      std::span<const std::string_view> names) = 0;
   // { tau_s = …, <sigma_key> = … } with the 1σ in the file's unit.
   virtual void markov(std::string_view key, nav::Markov& value, std::string_view sigma_key,
                       Unit unit) = 0;

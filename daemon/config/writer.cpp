@@ -31,7 +31,8 @@ class Writer final : public detail::Visitor {
     body();
     path_.pop_back();
   }
-  void optional_table(std::string_view key, bool& present, const std::function<void()>& body) override {
+  void optional_table(std::string_view key, bool& present,
+                      const std::function<void()>& body) override {
     if (present) table(key, body);
   }
   void number(std::string_view key, double& value, const Range&, Unit unit, bool) override {
@@ -49,12 +50,15 @@ class Writer final : public detail::Visitor {
     if (index < 0) {
       path_.emplace_back(key);
       const std::string where = join(path_);
-      throw std::invalid_argument("to_toml: " + where + " holds a value that has no name in plansd.toml");
+      throw std::invalid_argument("to_toml: " + where +
+                                  " holds a value that has no name in plansd.toml");
     }
     line(key, detail::toml_string(names[static_cast<std::size_t>(index)]));
   }
-  void markov(std::string_view key, nav::Markov& value, std::string_view sigma_key, Unit unit) override {
-    const std::string tau = detail::exact_decimal(value.tau_s, value.tau_s, [](double d) { return d; });
+  void markov(std::string_view key, nav::Markov& value, std::string_view sigma_key,
+              Unit unit) override {
+    const std::string tau =
+        detail::exact_decimal(value.tau_s, value.tau_s, [](double d) { return d; });
     const std::string sigma =
         detail::exact_decimal(value.variance, std::sqrt(value.variance) / unit.factor,
                               [unit](double d) { return detail::markov_variance(d, unit); });

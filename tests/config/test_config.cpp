@@ -1,0 +1,505 @@
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "daemon/config/config.hpp"
+
+namespace plans::config {
+namespace {
+
+using ::testing::ElementsAre;
+using ::testing::HasSubstr;
+using ::testing::StartsWith;
+
+constexpr double deg = geodesy::deg;
+
+const std::filesystem::path shipped_file =
+    std::filesystem::path(PLANS_SOURCE_DATA_DIR) / ".." / "etc" / "plansd.toml";
+
+std::string read_file(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// The errors parse_config reports for text (none: the test fails).
+std::vector<std::string> errors_of(const std::string& text) {
+  try {
+    parse_config(text, "test.toml");
+  } catch (const ConfigError& e) {
+    return e.errors();
+  }
+  ADD_FAILURE() << "no error for:\n" << text;
+  return {};
+}
+
+std::string error_of(const std::string& text) {
+  const auto errors = errors_of(text);
+  EXPECT_EQ(errors.size(), 1U) << ::testing::PrintToString(errors);
+  return errors.empty() ? "" : errors.front();
+}
+
+TEST(ShippedFile, EqualsTheDefaults) {
+  const DaemonConfig loaded = load_config(shipped_file);
+  // The text comparison names the key that drifted; == also covers fields the file does not set.
+  EXPECT_EQ(to_toml(loaded), to_toml(default_config()));
+  EXPECT_TRUE(loaded == default_config());
+}
+
+// Every key the parser knows appears in the shipped file, as a value or (the optional start table)
+// a commented example, in the right table.
+TEST(ShippedFile, DocumentsEveryKey) {
+  std::istringstream in(read_file(shipped_file));
+  std::set<std::string> documented;
+  std::string line, table;
+  const auto trim = [](std::string s) {
+    const auto b = s.find_first_not_of(" \t");
+    const auto e = s.find_last_not_of(" \t");
+    return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
+  };
+  while (std::getline(in, line)) {
+    std::string t = trim(line);
+    // A commented key or table header is "# key = …" with nothing but the key before '='.
+    if (t.rfind("# ", 0) == 0) t = trim(t.substr(2));
+    if (t.size() > 2 && t.front() == '[' && t.back() == ']') {
+      table = t.substr(1, t.size() - 2);
+      continue;
+    }
+    const auto eq = t.find(" = ");
+    if (eq == std::string::npos) continue;
+    const std::string key = t.substr(0, eq);
+    if (key.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_") != std::string::npos)
+      continue;
+    const std::string dotted = table + "." + key;
+    const std::string value = t.substr(eq + 3);
+    if (value.front() == '{') {  // an inline Markov table: { tau_s = …, sigma_… = … }
+      std::istringstream fields(value.substr(1));
+      std::string name;
+      while (fields >> name) {
+        if (name.find_first_of("abcdefghijklmnopqrstuvwxyz") == 0)
+          documented.insert(dotted + "." + name);
+      }
+    } else {
+      documented.insert(dotted);
+    }
+  }
+  for (const std::string& key : config_keys()) {
+    EXPECT_EQ(documented.count(key), 1U) << key << " is not documented in " << shipped_file;
+  }
+  // And nothing is documented that the parser does not know.
+  const auto keys = config_keys();
+  const std::set<std::string> known(keys.begin(), keys.end());
+  for (const std::string& key : documented) EXPECT_EQ(known.count(key), 1U) << key;
+}
+
+TEST(ShippedFile, StartExampleIsValid) {
+  std::string text = read_file(shipped_file);
+  for (const char* line : {"# [filter.start]", "# lat_deg", "# lon_deg", "# height_m"}) {
+    const auto at = text.find(line);
+    ASSERT_NE(at, std::string::npos) << line;
+    text.erase(at, 2);
+  }
+  const DaemonConfig c = parse_config(text, "uncommented");
+  ASSERT_TRUE(c.filter.start.has_value());
+  EXPECT_NEAR(c.filter.start->lat_rad / deg, 74.6973, 1e-12);
+  EXPECT_NEAR(c.filter.start->lon_rad / deg, -94.8297, 1e-12);
+  EXPECT_EQ(c.filter.start->height_m, 66.0);
+}
+
+TEST(Defaults, EmptyFileAndCommentsOnlyGiveThem) {
+  EXPECT_TRUE(parse_config("", "empty.toml") == default_config());
+  EXPECT_TRUE(parse_config("# nothing\n\n   \n", "comments.toml") == default_config());
+  EXPECT_TRUE(parse_config("[can]\n[filter.gate_sigma]\n", "tables.toml") == default_config());
+}
+
+// The values the contract names (INTERFACES.md, the brief) and the filter's own defaults.
+TEST(Defaults, AreTheContractValues) {
+  const DaemonConfig c = default_config();
+  EXPECT_EQ(c.can.interface, "can0");
+  EXPECT_EQ(c.can.base_id, 0x300U);
+  EXPECT_TRUE(c.can.enabled);
+  EXPECT_EQ(c.can.reopen_backoff_initial_ms, 100);
+  EXPECT_EQ(c.can.reopen_backoff_max_ms, 5000);
+  EXPECT_EQ(c.receiver.device, "/dev/ttyUSB0");
+  EXPECT_EQ(c.receiver.baud, 9600);
+  EXPECT_TRUE(c.receiver.aiding);
+  EXPECT_EQ(c.filter.magnetic_model, "wmm2025");
+  EXPECT_FALSE(c.filter.start.has_value());
+  EXPECT_EQ(c.filter.navigator.initial_mode, nav::GyroMode::gyrocompass);
+  EXPECT_EQ(c.filter.late_fix.checkpoint_interval_s, 30.0);
+  EXPECT_EQ(c.bus.queue_capacity, 4096U);
+  EXPECT_EQ(c.bus.reorder_window_s, 0.5);
+  EXPECT_TRUE(c.api.enabled);
+  EXPECT_EQ(format_listen_address(c.api.listen), "127.0.0.1:8947");
+  EXPECT_EQ(c.storage.database, "/var/lib/plans/plans.db");
+  EXPECT_EQ(c.storage.track_interval_s, 1.0);
+  EXPECT_EQ(c.storage.snapshot_interval_s, 60.0);
+  EXPECT_EQ(c.storage.resume_max_age_s, 3600.0);
+  EXPECT_EQ(c.storage.retention_days, 30);
+  EXPECT_EQ(c.storage.retention_max_mb, 512);
+  EXPECT_FALSE(c.storage.create_fresh_if_unusable);
+  EXPECT_EQ(c.log.level, LogLevel::info);
+  EXPECT_TRUE(c.record.dir.empty());
+  FilterConfig filter_defaults;
+  filter_defaults.navigator = nav::NavigatorConfig{};
+  EXPECT_TRUE(c.filter == filter_defaults);
+}
+
+TEST(Sections, CanReceiverBusApiStorageLogRecord) {
+  const DaemonConfig c = parse_config(R"(
+[can]
+interface = "vcan1"
+base_id = 0x7FA
+enabled = false
+reopen_backoff_initial_ms = 50
+reopen_backoff_max_ms = 50
+[receiver]
+device = ""
+baud = 460800
+aiding = false
+[bus]
+queue_capacity = 16
+reorder_window_s = 0
+[api]
+enabled = false
+listen = "[::1]:9000"
+[storage]
+database = "/tmp/x.db"
+track_interval_s = 0.25
+snapshot_interval_s = 10
+resume_max_age_s = 7200
+retention_days = 7
+retention_max_mb = 64
+create_fresh_if_unusable = true
+[log]
+level = "debug"
+[record]
+dir = "/var/lib/plans/sessions/1"
+)",
+                                      "sections.toml");
+  EXPECT_EQ(c.can.interface, "vcan1");
+  EXPECT_EQ(c.can.base_id, 0x7FAU);
+  EXPECT_FALSE(c.can.enabled);
+  EXPECT_EQ(c.can.reopen_backoff_initial_ms, 50);
+  EXPECT_EQ(c.can.reopen_backoff_max_ms, 50);
+  EXPECT_EQ(c.receiver.device, "");
+  EXPECT_EQ(c.receiver.baud, 460800);
+  EXPECT_FALSE(c.receiver.aiding);
+  EXPECT_EQ(c.bus.queue_capacity, 16U);
+  EXPECT_EQ(c.bus.reorder_window_s, 0.0);
+  EXPECT_FALSE(c.api.enabled);
+  EXPECT_EQ(c.api.listen.host, "::1");
+  EXPECT_EQ(c.api.listen.port, 9000);
+  EXPECT_EQ(c.storage.database, "/tmp/x.db");
+  EXPECT_EQ(c.storage.track_interval_s, 0.25);
+  EXPECT_EQ(c.storage.snapshot_interval_s, 10.0);
+  EXPECT_EQ(c.storage.resume_max_age_s, 7200.0);
+  EXPECT_EQ(c.storage.retention_days, 7);
+  EXPECT_EQ(c.storage.retention_max_mb, 64);
+  EXPECT_TRUE(c.storage.create_fresh_if_unusable);
+  EXPECT_EQ(c.log.level, LogLevel::debug);
+  EXPECT_EQ(c.record.dir, "/var/lib/plans/sessions/1");
+  // The keys given replace only themselves.
+  EXPECT_TRUE(c.filter == default_config().filter);
+}
+
+TEST(Sections, FilterConvertsDegreesAndSigmas) {
+  const DaemonConfig c = parse_config(R"(
+[filter]
+magnetic_model = "igrf14"
+initial_mode = "directional"
+heading_known_at_start = false
+late_fix_checkpoint_s = 15
+dg_fallback_latitude_deg = 70.5
+gyrocompass_error_deg = 2
+settle_spread_deg = 0.5
+initial_heading_sigma_deg = 10
+initial_drift_sigma_deg_per_h = 3
+drift_rate_sigma_deg_per_h = 0.36
+magnetic_prefilter_samples = 30
+atmosphere = "report_1986"
+decimal_year = 2027.5
+[filter.start]
+lat_deg = -45.5
+lon_deg = 170.25
+height_m = 120
+[filter.dr]
+metres_per_pulse = 0.0027
+ellipsoid = "wgs72"
+[filter.process]
+map_height = { tau_s = 1000, sigma_m = 30 }
+gyro_heading = { tau_s = 7200, sigma_deg = 2 }
+gyro_drift = { tau_s = 100, sigma_deg_per_h = 0.5 }
+speed_factor = { sigma = 0.02 }
+[filter.process.baro_height]
+tau_s = 86400
+[filter.magnetic_noise]
+low_latitude_noise_deg = 0.2
+gimbal_coefficient_nt_s_per_m = 3
+[filter.transit_model]
+min_fix_elevation_deg = 15
+max_fix_elevation_deg = 70
+min_intervals = 6
+[filter.gate_sigma]
+gnss_position = 3
+transit = 0
+[filter.sensor_timeout_s]
+baro = 300
+gnss = 2.5
+)",
+                                      "filter.toml");
+  const FilterConfig& f = c.filter;
+  const nav::NavigatorConfig& n = f.navigator;
+  EXPECT_EQ(f.magnetic_model, "igrf14");
+  EXPECT_EQ(n.initial_mode, nav::GyroMode::directional);
+  EXPECT_FALSE(n.heading_known_at_start);
+  EXPECT_EQ(f.late_fix.checkpoint_interval_s, 15.0);
+  EXPECT_EQ(n.dg_fallback_latitude_deg, 70.5);  // held in degrees, as its name says
+  EXPECT_EQ(n.gyrocompass_error_rad, 2 * deg);
+  EXPECT_EQ(n.settle_spread_rad, 0.5 * deg);
+  EXPECT_EQ(n.initial_heading_sigma_rad, 10 * deg);
+  EXPECT_DOUBLE_EQ(n.initial_drift_sigma_rad_per_s, 3 * deg / 3600);
+  EXPECT_DOUBLE_EQ(n.drift_rate_sigma_rad_per_s, 1e-4 * deg);
+  EXPECT_EQ(n.magnetic_prefilter_samples, 30);
+  EXPECT_EQ(n.atmosphere.b, atmosphere::StandardAtmosphere::report_1986().b);
+  EXPECT_EQ(n.decimal_year, 2027.5);
+  ASSERT_TRUE(f.start.has_value());
+  EXPECT_EQ(f.start->lat_rad, -45.5 * deg);
+  EXPECT_EQ(f.start->lon_rad, 170.25 * deg);
+  EXPECT_EQ(f.start->height_m, 120.0);
+  EXPECT_EQ(n.dr.metres_per_pulse, 0.0027);
+  EXPECT_EQ(n.dr.ellipsoid.f, geodesy::Ellipsoid::wgs72().f);
+  EXPECT_EQ(n.process.map_height.tau_s, 1000.0);
+  EXPECT_EQ(n.process.map_height.variance, 900.0);
+  EXPECT_EQ(n.process.gyro_heading.tau_s, 7200.0);
+  EXPECT_DOUBLE_EQ(n.process.gyro_heading.variance, (2 * deg) * (2 * deg));
+  EXPECT_DOUBLE_EQ(n.process.gyro_drift.variance, std::pow(0.5 * deg / 3600, 2));
+  // A key left out of a Markov table keeps its default.
+  EXPECT_EQ(n.process.speed_factor.tau_s, nav::ProcessModel{}.speed_factor.tau_s);
+  EXPECT_DOUBLE_EQ(n.process.speed_factor.variance, 0.02 * 0.02);
+  EXPECT_EQ(n.process.baro_height.tau_s, 86400.0);
+  EXPECT_EQ(n.process.baro_height.variance, nav::ProcessModel{}.baro_height.variance);
+  EXPECT_EQ(n.magnetic_noise.low_latitude_noise_rad, 0.2 * deg);
+  EXPECT_EQ(n.magnetic_noise.gimbal_coefficient_nt_s_per_m, 3.0);
+  EXPECT_EQ(n.transit_model.min_fix_elevation_rad, 15 * deg);
+  EXPECT_EQ(n.transit_model.max_fix_elevation_rad, 70 * deg);
+  EXPECT_EQ(n.transit_model.min_intervals, 6);
+  EXPECT_EQ(n.gate_sigma[static_cast<int>(nav::Fusion::gnss_position)], 3.0);
+  EXPECT_EQ(n.gate_sigma[static_cast<int>(nav::Fusion::transit)], 0.0);
+  EXPECT_EQ(n.gate_sigma[static_cast<int>(nav::Fusion::magnetic)], 5.0);
+  EXPECT_EQ(n.sensor_timeout_s[static_cast<int>(nav::Sensor::baro)], 300.0);
+  EXPECT_EQ(n.sensor_timeout_s[static_cast<int>(nav::Sensor::gnss)], 2.5);
+  EXPECT_EQ(n.sensor_timeout_s[static_cast<int>(nav::Sensor::odometer)], 1.0);
+}
+
+TEST(Sections, StartHeightDefaultsToZero) {
+  const DaemonConfig c = parse_config("[filter.start]\nlat_deg = 90\nlon_deg = -180\n", "s.toml");
+  ASSERT_TRUE(c.filter.start.has_value());
+  EXPECT_EQ(c.filter.start->lat_rad, 90 * deg);
+  EXPECT_EQ(c.filter.start->lon_rad, -180 * deg);
+  EXPECT_EQ(c.filter.start->height_m, 0.0);
+}
+
+TEST(Errors, MessageNamesFileLineColumnKeyExpectedAndFound) {
+  EXPECT_EQ(error_of("[filter.gate_sigma]\n\ngnss_position = \"five\"\n"),
+            "test.toml:3:1: filter.gate_sigma.gnss_position: expected a number >= 0, got \"five\"");
+}
+
+TEST(Errors, SyntaxErrorHasItsLine) {
+  const std::string e = error_of("[can]\ninterface = \"can0\"\nbase_id = = 3\n");
+  EXPECT_THAT(e, StartsWith("test.toml:3:"));
+  EXPECT_THAT(e, HasSubstr("TOML syntax error"));
+  EXPECT_THAT(error_of("[can]\nenabled = true\nenabled = false\n"), StartsWith("test.toml:3:"));
+}
+
+TEST(Errors, WrongType) {
+  EXPECT_EQ(
+      error_of("[receiver]\nbaud = \"fast\"\n"),
+      "test.toml:2:1: receiver.baud: expected one of 4800, 9600, 19200, 38400, 57600, 115200, "
+      "230400, 460800, got \"fast\"");
+  EXPECT_EQ(error_of("[can]\nenabled = 1\n"),
+            "test.toml:2:1: can.enabled: expected true or false, got 1");
+  EXPECT_EQ(error_of("[storage]\nretention_days = 1.5\n"),
+            "test.toml:2:1: storage.retention_days: expected an integer in [1, 36500], got 1.5");
+  EXPECT_EQ(error_of("can = 3\n"), "test.toml:1:1: can: expected a table, got 3");
+  EXPECT_EQ(error_of("[filter.process]\nmap_height = 50\n"),
+            "test.toml:2:1: filter.process.map_height: expected a table, got 50");
+  EXPECT_THAT(error_of("[receiver]\ndevice = 5\n"),
+              HasSubstr("receiver.device: expected a string: an absolute device path"));
+  EXPECT_EQ(error_of("[filter]\ninitial_mode = \"gyrocompas\"\n"),
+            "test.toml:2:1: filter.initial_mode: expected \"gyrocompass\" or \"directional\", got "
+            "\"gyrocompas\"; did you mean 'gyrocompass'?");
+}
+
+TEST(Errors, OutOfRange) {
+  EXPECT_EQ(error_of("[filter.start]\nlat_deg = 91\nlon_deg = 0\n"),
+            "test.toml:2:1: filter.start.lat_deg: expected a number in [-90, 90], got 91");
+  EXPECT_EQ(error_of("[can]\nbase_id = 0x7FB\n"),
+            "test.toml:2:1: can.base_id: expected an integer in [0x0, 0x7FA], got 0x7FB");
+  EXPECT_EQ(
+      error_of("[receiver]\nbaud = 9601\n"),
+      "test.toml:2:1: receiver.baud: expected one of 4800, 9600, 19200, 38400, 57600, 115200, "
+      "230400, 460800, got 9601");
+  EXPECT_EQ(error_of("[filter.sensor_timeout_s]\ngyro = 0\n"),
+            "test.toml:2:1: filter.sensor_timeout_s.gyro: expected a number > 0, got 0");
+  EXPECT_EQ(error_of("[filter.process]\nmag_heading = { tau_s = -1 }\n"),
+            "test.toml:2:17: filter.process.mag_heading.tau_s: expected a number > 0, got -1");
+  EXPECT_EQ(error_of("[bus]\nreorder_window_s = nan\n"),
+            "test.toml:2:1: bus.reorder_window_s: expected a number in [0, 60], got nan");
+  EXPECT_EQ(error_of("[filter]\ninitial_scale_sigma = 1.5\n"),
+            "test.toml:2:1: filter.initial_scale_sigma: expected a number in (0, 1], got 1.5");
+  EXPECT_THAT(error_of("[can]\ninterface = \"a/b\"\n"),
+              HasSubstr("can.interface: expected a network interface name (1-15 characters, no "
+                        "'/', ':' or space), got \"a/b\" (contains '/')"));
+  EXPECT_THAT(error_of("[receiver]\ndevice = \"ttyUSB0\"\n"), HasSubstr("(not an absolute path)"));
+  EXPECT_THAT(error_of("[api]\nlisten = \"127.0.0.1:70000\"\n"),
+              HasSubstr("api.listen: expected \"HOST:PORT\" or \"[IPv6]:PORT\", got "
+                        "\"127.0.0.1:70000\" (port '70000' is not in [1, 65535])"));
+  EXPECT_THAT(error_of("[storage]\ndatabase = \"\"\n"),
+              HasSubstr("storage.database: expected a non-empty path, got \"\""));
+}
+
+TEST(Errors, RulesBetweenKeys) {
+  EXPECT_EQ(error_of("[can]\nreopen_backoff_initial_ms = 6000\n"),
+            "test.toml:2:1: can.reopen_backoff_initial_ms: reopen_backoff_initial_ms must not "
+            "exceed reopen_backoff_max_ms");
+  EXPECT_EQ(
+      error_of("[filter.transit_model]\nmin_fix_elevation_deg = 40\nmax_fix_elevation_deg = 30\n"),
+      "test.toml:3:1: filter.transit_model.max_fix_elevation_deg: min_fix_elevation_deg must be "
+      "below max_fix_elevation_deg");
+  // A key already reported is not reported again by the rule it would break.
+  EXPECT_THAT(errors_of("[can]\nreopen_backoff_initial_ms = 0\n"), testing::SizeIs(1));
+}
+
+TEST(Errors, StartNeedsLatitudeAndLongitude) {
+  EXPECT_EQ(error_of("[filter.start]\nlat_deg = 10\n"),
+            "test.toml:1:1: filter.start.lon_deg: missing; expected a number in [-180, 180]");
+  EXPECT_EQ(error_of("[filter]\nstart = 5\n"),
+            "test.toml:2:1: filter.start: expected a table, got 5");
+}
+
+TEST(Errors, UnknownKeyWithDidYouMean) {
+  EXPECT_EQ(
+      error_of("[filter.gate_sigma]\ngnss_postion = 3\n"),
+      "test.toml:2:1: filter.gate_sigma.gnss_postion: unknown key; did you mean 'gnss_position'?");
+  EXPECT_EQ(
+      error_of("[filter.process]\nmap_height = { tau_s = 10, sigma = 3 }\n"),
+      "test.toml:2:28: filter.process.map_height.sigma: unknown key; did you mean 'sigma_m'?");
+  // Nothing close: the message lists the keys the table has.
+  EXPECT_EQ(error_of("[log]\nverbosity = 3\n"),
+            "test.toml:2:1: log.verbosity: unknown key; expected one of: level");
+}
+
+TEST(Errors, UnknownTable) {
+  EXPECT_EQ(error_of("[filter.proces]\nmap_height = { tau_s = 10 }\n"),
+            "test.toml:1:9: filter.proces: unknown table; did you mean 'process'?");
+  EXPECT_EQ(error_of("[recever]\nbaud = 4800\n"),
+            "test.toml:1:2: recever: unknown table; did you mean 'receiver'?");
+}
+
+TEST(Errors, AllReportedAtOnceInFileOrder) {
+  const std::string text = R"([can]
+base_id = 0x800
+intrface = "can1"
+[filter]
+gyrocompass_error_deg = -1
+[filter.gate_sigma]
+gnss_position = "five"
+[storage]
+retention_days = 0
+[bogus]
+)";
+  const auto errors = errors_of(text);
+  ASSERT_EQ(errors.size(), 6U) << ::testing::PrintToString(errors);
+  EXPECT_THAT(errors[0], StartsWith("test.toml:2:1: can.base_id:"));
+  EXPECT_THAT(errors[1],
+              StartsWith("test.toml:3:1: can.intrface: unknown key; did you mean 'interface'?"));
+  EXPECT_THAT(errors[2], StartsWith("test.toml:5:1: filter.gyrocompass_error_deg:"));
+  EXPECT_THAT(errors[3], StartsWith("test.toml:7:1: filter.gate_sigma.gnss_position:"));
+  EXPECT_THAT(errors[4], StartsWith("test.toml:9:1: storage.retention_days:"));
+  EXPECT_THAT(errors[5], StartsWith("test.toml:10:2: bogus: unknown table"));
+  // what() carries them all, one per line.
+  try {
+    parse_config(text + "[bogus2]\n", "test.toml");
+    FAIL();
+  } catch (const ConfigError& e) {
+    std::istringstream lines(e.what());
+    std::string line;
+    int n = 0;
+    while (std::getline(lines, line)) {
+      EXPECT_THAT(line, StartsWith("test.toml:"));
+      ++n;
+    }
+    EXPECT_EQ(n, 7);  // the six above and [bogus2]
+  }
+}
+
+TEST(Errors, UnknownTopLevelTableListsNone) {
+  // No known table is near "bogus": the message says which tables exist.
+  EXPECT_THAT(
+      error_of("[bogus]\n"),
+      HasSubstr("bogus: unknown table; expected one of: can receiver filter bus api storage "
+                "log record"));
+}
+
+class TempDir {
+ public:
+  TempDir()
+      : path_(std::filesystem::temp_directory_path() /
+              ("plans_config_" + std::to_string(::getpid()))) {
+    std::filesystem::create_directories(path_);
+  }
+  ~TempDir() { std::filesystem::remove_all(path_); }
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+TEST(LoadConfig, ReadsAFileAndNamesItInErrors) {
+  TempDir dir;
+  const auto file = dir.path() / "plansd.toml";
+  std::ofstream(file) << "[can]\ninterface = \"can7\"\n";
+  EXPECT_EQ(load_config(file).can.interface, "can7");
+  std::ofstream(file) << "[can]\n\nbase_id = -1\n";
+  try {
+    load_config(file);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), StartsWith(file.string() + ":3:1: can.base_id:"));
+  }
+}
+
+TEST(LoadConfig, MissingFileOrDirectoryNamesThePath) {
+  TempDir dir;
+  const auto missing = dir.path() / "absent.toml";
+  try {
+    load_config(missing);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), StartsWith(missing.string() + ": cannot read the configuration: "));
+    EXPECT_THAT(e.what(), HasSubstr("No such file or directory"));
+  }
+  EXPECT_THROW(
+      {
+        try {
+          load_config(dir.path());
+        } catch (const ConfigError& e) {
+          EXPECT_THAT(e.what(), HasSubstr("is a directory"));
+          throw;
+        }
+      },
+      ConfigError);
+}
+
+}  // namespace
+}  // namespace plans::config
