@@ -35,6 +35,17 @@ foreach(sub nmea can socketcan serial config api)
     plans_add_tests(${sub} LIBS plans_${sub})
   endif()
 endforeach()
+# System tests: plansd and plans-sim as processes, the real HTTP API.
+if(TARGET plansd)
+  file(GLOB system_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/system/test_*.cpp)
+  plans_add_tests(system LIBS plans_daemon nlohmann_json::nlohmann_json PkgConfig::CPP_HTTPLIB util)
+  foreach(src IN LISTS system_sources)
+    get_filename_component(name ${src} NAME_WE)
+    add_dependencies(system_${name} plansd plans-sim)
+    target_compile_definitions(system_${name} PRIVATE PLANSD="$<TARGET_FILE:plansd>"
+                               PLANS_SIM="$<TARGET_FILE:plans-sim>")
+  endforeach()
+endif()
 # Tests that need a kernel with vcan: run inside User-Mode Linux (tests/uml/run-in-uml).
 include(${CMAKE_CURRENT_SOURCE_DIR}/socketcan/vcan.cmake OPTIONAL)
 add_subdirectory(tools)
