@@ -24,6 +24,8 @@ void Notifier::ready(std::string_view status) { send("READY=1\nSTATUS=" + std::s
 void Notifier::status(std::string_view status) { send("STATUS=" + std::string(status)); }
 void Notifier::reloading() { send("RELOADING=1"); }
 void Notifier::stopping() { send("STOPPING=1"); }
-void Notifier::watchdog() { send("WATCHDOG=1"); }
+void Notifier::watchdog() {
+  if (watchdog_) send("WATCHDOG=1");  // only when systemd asked for it (WatchdogSec=)
+}
 
 }  // namespace plans::daemon
