@@ -1,5 +1,5 @@
 # One library per wire protocol. Each subdirectory owns its CMakeLists.txt.
-foreach(sub nmea can socketcan serial)
+foreach(sub io nmea can socketcan serial)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
     add_subdirectory(${sub})
   endif()

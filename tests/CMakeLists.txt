@@ -30,7 +30,7 @@ add_dependencies(sim_test_record plans-sim)  # it runs the program
 plans_add_tests(bus LIBS plans_bus)
 plans_add_tests(daemon LIBS plans_daemon)
 # Bridge and edge tests: one folder per library, present once the library is.
-foreach(sub nmea can socketcan serial config api)
+foreach(sub io nmea can socketcan serial config api)
   if(TARGET plans_${sub})
     plans_add_tests(${sub} LIBS plans_${sub})
   endif()
@@ -45,6 +45,22 @@ if(TARGET plansd)
     target_compile_definitions(system_${name} PRIVATE PLANSD="$<TARGET_FILE:plansd>"
                                PLANS_SIM="$<TARGET_FILE:plans-sim>")
   endforeach()
+  # The daemon on vcan0, inside User-Mode Linux (tests/uml/run-in-uml). Not in the Sanitize build:
+  # ASan cannot run in UML's 512 GiB address space (tests/socketcan/vcan.cmake), and plansd there
+  # is an ASan program; the release build runs it.
+  if(NOT CMAKE_BUILD_TYPE STREQUAL "Sanitize")
+    add_executable(system_vcan_plansd system/vcan_plansd.cpp)
+    target_link_libraries(system_vcan_plansd PRIVATE plans_daemon nlohmann_json::nlohmann_json
+                          PkgConfig::CPP_HTTPLIB util GTest::gtest GTest::gtest_main)
+    target_compile_definitions(system_vcan_plansd PRIVATE PLANSD="$<TARGET_FILE:plansd>"
+                               PLANS_SIM="$<TARGET_FILE:plans-sim>")
+    add_dependencies(system_vcan_plansd plansd plans-sim)
+    plans_warnings(system_vcan_plansd)
+    add_test(NAME system.vcan.plansd
+             COMMAND ${PROJECT_SOURCE_DIR}/tests/uml/run-in-uml --timeout 200 -- $<TARGET_FILE:system_vcan_plansd>)
+    set_tests_properties(system.vcan.plansd PROPERTIES TIMEOUT 240 LABELS vcan SKIP_RETURN_CODE 77
+                         ENVIRONMENT "PLANS_DATA_DIR=${PLANS_DATA_BUILD_DIR}")
+  endif()
 endif()
 # Tests that need a kernel with vcan: run inside User-Mode Linux (tests/uml/run-in-uml).
 include(${CMAKE_CURRENT_SOURCE_DIR}/socketcan/vcan.cmake OPTIONAL)

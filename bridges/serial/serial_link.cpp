@@ -14,10 +14,13 @@
 namespace plans::serial {
 namespace {
 
+// Starts the backoff's error messages, so they say which setting is wrong.
+constexpr std::string_view kBackoffSetting = "serial backoff";
+
 std::string errno_text(int error_number) { return std::system_category().message(error_number); }
 
-UniqueFd make_eventfd() {
-  UniqueFd fd(::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC));
+io::UniqueFd make_eventfd() {
+  io::UniqueFd fd(::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC));
   if (!fd) throw std::system_error(errno, std::system_category(), "serial link: eventfd");
   return fd;
 }
@@ -48,7 +51,7 @@ void check_link_config(const LinkConfig& config) {
   if (config.port.device.empty()) {
     throw SerialError("serial device path is empty; expected e.g. /dev/ttyUSB0");
   }
-  check_backoff(config.backoff);
+  io::check_backoff(config.backoff, kBackoffSetting);
   if (config.write_queue_lines == 0) {
     throw std::invalid_argument("serial write_queue_lines must be >= 1, got 0");
   }
@@ -103,7 +106,7 @@ LinkStats SerialLink::stats() const noexcept {
 }
 
 void SerialLink::run(const std::stop_token& stop) {
-  Backoff backoff(config_.backoff);
+  io::Backoff backoff(config_.backoff, kBackoffSetting);
   std::uint64_t attempt = 0;  // reopen attempts in the current outage
   while (!stop.stop_requested()) {
     if (attempt > 0) {
@@ -138,7 +141,7 @@ void SerialLink::run(const std::stop_token& stop) {
 }
 
 std::optional<SerialLink::Loss> SerialLink::serve(SerialPort& port, const std::stop_token& stop,
-                                                  Backoff& backoff) {
+                                                  io::Backoff& backoff) {
   for (;;) {
     if (std::optional<Loss> loss = flush(port)) return loss;
 
@@ -169,7 +172,7 @@ std::optional<SerialLink::Loss> SerialLink::serve(SerialPort& port, const std::s
 // One read() per wake-up: poll() is level-triggered, so more data just wakes it again, and a fast
 // sender cannot keep the loop from noticing a stop or a line to write.
 std::optional<SerialLink::Loss> SerialLink::read_once(SerialPort& port, short revents,
-                                                      Backoff& backoff) {
+                                                      io::Backoff& backoff) {
   const IoResult result = port.read_some(read_buffer_);
   switch (result.status) {
     case IoStatus::ok: {

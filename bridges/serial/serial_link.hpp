@@ -23,9 +23,9 @@
 #include <thread>
 #include <vector>
 
-#include "bridges/serial/backoff.hpp"
+#include "bridges/io/backoff.hpp"
+#include "bridges/io/unique_fd.hpp"
 #include "bridges/serial/serial_port.hpp"
-#include "bridges/serial/unique_fd.hpp"
 #include "bridges/serial/write_queue.hpp"
 
 namespace plans::serial {
@@ -72,13 +72,14 @@ struct LinkConfig {
   PortConfig port;
   // The wait before each reopen attempt; it starts again at `initial` once a reopened device has
   // delivered bytes (a device that opens but hangs up at once keeps backing off).
-  BackoffConfig backoff;
+  io::BackoffConfig backoff;
   std::size_t write_queue_lines = 8;     // >= 1; lines waiting beyond this drop the oldest
   std::size_t read_buffer_bytes = 4096;  // >= 1; the largest chunk handed to on_bytes at once
 };
 
 // Throws SerialError for a baud outside kSupportedBauds or an empty device path, and
-// std::invalid_argument naming the field for a bad backoff or a zero size.
+// std::invalid_argument naming the field for a bad backoff (io::check_backoff, with messages that
+// start "serial backoff: ") or a zero size.
 void check_link_config(const LinkConfig& config);
 
 // Called on the link thread with the bytes one read() returned (valid only during the call) and the
@@ -127,8 +128,8 @@ class SerialLink {
 
   void run(const std::stop_token& stop);
   // Serves one open port until it is lost (returns why) or a stop is requested (returns nothing).
-  std::optional<Loss> serve(SerialPort& port, const std::stop_token& stop, Backoff& backoff);
-  std::optional<Loss> read_once(SerialPort& port, short revents, Backoff& backoff);
+  std::optional<Loss> serve(SerialPort& port, const std::stop_token& stop, io::Backoff& backoff);
+  std::optional<Loss> read_once(SerialPort& port, short revents, io::Backoff& backoff);
   std::optional<Loss> flush(SerialPort& port);
   void abandon_partial_line();
   // Sleeps up to `wait`; false if a stop was requested.
@@ -140,7 +141,7 @@ class SerialLink {
   const LinkConfig config_;
   BytesHandler on_bytes_;
   StatusHandler on_status_;
-  UniqueFd wake_fd_;
+  io::UniqueFd wake_fd_;
   WriteQueue queue_;
   std::atomic<LinkState> state_{LinkState::stopped};
 

@@ -11,7 +11,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "bridges/serial/unique_fd.hpp"
+#include "bridges/io/unique_fd.hpp"
 
 namespace plans::serial {
 
@@ -89,7 +89,7 @@ class SerialPort {
   [[nodiscard]] IoResult write_some(std::span<const std::byte> bytes) noexcept;
 
  private:
-  UniqueFd fd_;
+  io::UniqueFd fd_;
   std::string device_;
   std::uint32_t baud_bps_ = 0;
   bool exclusive_ = false;

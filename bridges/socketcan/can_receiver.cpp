@@ -19,6 +19,8 @@ constexpr int kBatchFrames = 64;
 // Frames still queued when the socket reports an error: the kernel reports the error first, but
 // these were received before the loss and are delivered before the socket is closed.
 constexpr int kDrainFrames = 1024;
+// Starts the backoff's error messages, so they say which setting is wrong.
+constexpr std::string_view kBackoffSetting = "CAN reopen backoff";
 
 [[noreturn]] void fail_system(const char* what) {
   throw std::system_error(errno, std::generic_category(), std::string("CAN receiver: ") + what);
@@ -50,7 +52,7 @@ std::string_view to_string(LinkState state) noexcept {
 
 void check_receiver_config(const ReceiverConfig& config) {
   check_socket_config(config.socket);
-  check_backoff(config.backoff);
+  io::check_backoff(config.backoff, kBackoffSetting);
 }
 
 CanReceiver::CanReceiver(ReceiverConfig config, FrameHandler on_frame, StatusHandler on_status)
@@ -82,7 +84,7 @@ void CanReceiver::run(std::stop_token stop) {
     ~Running() { flag = false; }
   } running{running_};
 
-  UniqueFd epoll(::epoll_create1(EPOLL_CLOEXEC));
+  io::UniqueFd epoll(::epoll_create1(EPOLL_CLOEXEC));
   if (!epoll) fail_system("epoll_create1");
   epoll_event wake_event{};
   wake_event.events = EPOLLIN;
@@ -92,7 +94,7 @@ void CanReceiver::run(std::stop_token stop) {
   drain_wake();  // a wake-up left over from an earlier stop
   const std::stop_callback on_stop(stop, [this] { wake(); });
 
-  Backoff backoff(config_.backoff);
+  io::Backoff backoff(config_.backoff, kBackoffSetting);
   std::uint64_t attempt = 0;
   while (!stop.stop_requested()) {
     Loss loss;

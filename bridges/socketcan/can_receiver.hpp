@@ -7,10 +7,10 @@
 // with exponential backoff until the interface is back and up; then frames flow again.
 #pragma once
 
-#include "bridges/socketcan/backoff.hpp"
+#include "bridges/io/backoff.hpp"
+#include "bridges/io/unique_fd.hpp"
 #include "bridges/socketcan/can_socket.hpp"
 #include "bridges/socketcan/received_frame.hpp"
-#include "bridges/socketcan/unique_fd.hpp"
 
 #include <atomic>
 #include <chrono>
@@ -70,10 +70,11 @@ struct ReceiverStats {
 struct ReceiverConfig {
   SocketConfig socket;
   // The wait before each reopen attempt; back to `initial` once a socket is up again.
-  BackoffConfig backoff;
+  io::BackoffConfig backoff;
 };
 
-// Throws std::invalid_argument naming the field (check_socket_config, check_backoff).
+// Throws std::invalid_argument naming the field (check_socket_config, and io::check_backoff with
+// messages that start "CAN reopen backoff: ").
 void check_receiver_config(const ReceiverConfig& config);
 
 // Called on the receiver thread for every delivered frame. `drops_total` is the receiver's own drop
@@ -132,7 +133,7 @@ class CanReceiver {
   const ReceiverConfig config_;
   FrameHandler on_frame_;
   StatusHandler on_status_;
-  UniqueFd wake_fd_;
+  io::UniqueFd wake_fd_;
   std::atomic<bool> running_{false};
 
   mutable std::mutex status_mutex_;

@@ -8,9 +8,9 @@
 // (EAFNOSUPPORT), no such interface (ENODEV), not a CAN interface (ENODEV), interface down (ENETDOWN).
 #pragma once
 
+#include "bridges/io/unique_fd.hpp"
 #include "bridges/socketcan/frame_decode.hpp"
 #include "bridges/socketcan/received_frame.hpp"
-#include "bridges/socketcan/unique_fd.hpp"
 
 #include <linux/can.h>
 
@@ -137,7 +137,7 @@ class CanSocket {
   [[nodiscard]] bool interface_up() const;
 
  private:
-  UniqueFd fd_;
+  io::UniqueFd fd_;
   std::string interface_;
   unsigned ifindex_ = 0;
   TimestampSource timestamp_source_ = TimestampSource::none;

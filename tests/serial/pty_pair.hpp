@@ -25,7 +25,7 @@
 #include <vector>
 
 #include "bridges/serial/serial_link.hpp"
-#include "bridges/serial/unique_fd.hpp"
+#include "bridges/io/unique_fd.hpp"
 
 namespace plans::serial::testing {
 
@@ -122,8 +122,8 @@ class PtyPair {
   }
 
  private:
-  UniqueFd master_;
-  UniqueFd slave_;
+  io::UniqueFd master_;
+  io::UniqueFd slave_;
   std::string slave_path_;
 };
 

@@ -291,7 +291,7 @@ TEST(SerialLink, BadSettingsAreRejectedAtConstruction) {
   config = config_for("/dev/ttyUSB0");
   config.backoff.max = milliseconds(1);
   EXPECT_THROW(SerialLink(config, {}), std::invalid_argument);
-  EXPECT_NE(error_of(config).find("backoff max (1 ms) must be >= initial (10 ms)"),
+  EXPECT_NE(error_of(config).find("serial backoff: max wait 1 ms is below the initial wait 10 ms"),
             std::string::npos);
 }
 

@@ -43,7 +43,7 @@ std::pair<int, std::string> expected_open_failure() {
 ReceiverConfig config_for(const char* interface, milliseconds initial, milliseconds max) {
   ReceiverConfig c;
   c.socket.interface = interface;
-  c.backoff = BackoffConfig{initial, max, 2.0};
+  c.backoff = io::BackoffConfig{initial, max, 2.0};
   return c;
 }
 

@@ -14,20 +14,36 @@ endif()
 # address space, while ASan's fixed shadow layout needs the 47-bit one (its shadow starts at 2 GiB
 # and reaches 16 TiB, so every mapping of the program lies inside it and ASan aborts with "Shadow
 # memory range interleaves with an existing memory mapping"; no ASAN_OPTIONS or guest memory size
-# changes that). In the Sanitize build the vcan programs and a copy of the bridge built for them
-# therefore drop -fsanitize=address and keep UBSan; the bridge's native tests keep both.
+# changes that). In the Sanitize build the vcan programs, and copies built for them of the bridge and
+# of the project libraries it links (plans_io), therefore drop -fsanitize=address and keep UBSan; the
+# libraries' native tests keep both.
 set(plans_vcan_lib plans_socketcan)
 set(plans_vcan_no_asan "")
 if(CMAKE_BUILD_TYPE STREQUAL "Sanitize")
   set(plans_vcan_no_asan -fno-sanitize=address)
-  get_target_property(plans_vcan_sources plans_socketcan SOURCES)
-  get_target_property(plans_vcan_source_dir plans_socketcan SOURCE_DIR)
-  list(TRANSFORM plans_vcan_sources PREPEND ${plans_vcan_source_dir}/ REGEX "^[^/]")
-  add_library(plans_socketcan_ubsan STATIC ${plans_vcan_sources})
-  target_include_directories(plans_socketcan_ubsan PUBLIC ${PROJECT_SOURCE_DIR})
-  target_link_libraries(plans_socketcan_ubsan PUBLIC Threads::Threads)
-  target_compile_options(plans_socketcan_ubsan PRIVATE ${plans_vcan_no_asan})
-  plans_warnings(plans_socketcan_ubsan)
+  # <lib>_ubsan: the same sources without ASan, linked with the _ubsan copies of its dependencies
+  # (which must be made first) and with its other dependencies as they are.
+  function(plans_vcan_copy lib)
+    get_target_property(sources ${lib} SOURCES)
+    get_target_property(source_dir ${lib} SOURCE_DIR)
+    list(TRANSFORM sources PREPEND ${source_dir}/ REGEX "^[^/]")
+    get_target_property(deps ${lib} LINK_LIBRARIES)
+    set(copied_deps "")
+    foreach(dep IN LISTS deps)
+      if(TARGET ${dep}_ubsan)
+        list(APPEND copied_deps ${dep}_ubsan)
+      elseif(dep)
+        list(APPEND copied_deps ${dep})
+      endif()
+    endforeach()
+    add_library(${lib}_ubsan STATIC ${sources})
+    target_include_directories(${lib}_ubsan PUBLIC ${PROJECT_SOURCE_DIR})
+    target_link_libraries(${lib}_ubsan PUBLIC ${copied_deps})
+    target_compile_options(${lib}_ubsan PRIVATE ${plans_vcan_no_asan})
+    plans_warnings(${lib}_ubsan)
+  endfunction()
+  plans_vcan_copy(plans_io)
+  plans_vcan_copy(plans_socketcan)
   set(plans_vcan_lib plans_socketcan_ubsan)
 endif()
 

@@ -35,7 +35,7 @@ constexpr milliseconds kWait(3000);  // generous: a UML guest on a loaded machin
 ReceiverConfig config_for(const char* interface, std::vector<FilterId> ids = {}, int buffer = 0) {
   ReceiverConfig c;
   c.socket = SocketConfig{interface, std::move(ids), buffer};
-  c.backoff = BackoffConfig{milliseconds(20), milliseconds(160), 2.0};
+  c.backoff = io::BackoffConfig{milliseconds(20), milliseconds(160), 2.0};
   return c;
 }
 

@@ -1,14 +1,16 @@
-// An owned POSIX file descriptor (CAN socket, epoll, eventfd): closed exactly once, by its owner.
+// An owned POSIX file descriptor (a CAN socket, a serial tty or pty, an epoll or eventfd): closed
+// exactly once, by its owner.
 #pragma once
 
 #include <unistd.h>
 
 #include <utility>
 
-namespace plans::socketcan {
+namespace plans::io {
 
-// Move-only owner of one descriptor; -1 means "none". close() errors are ignored on purpose: a CAN
-// socket whose interface vanished can report ENODEV on close, and there is nothing left to retry.
+// Move-only owner of one descriptor; -1 means "none". close() errors are ignored on purpose: by the
+// time a device's descriptor is closed the device may already be gone (a CAN socket whose interface
+// vanished reports ENODEV, an unplugged serial adapter EIO), and there is nothing left to retry.
 class UniqueFd {
  public:
   UniqueFd() noexcept = default;
@@ -39,4 +41,4 @@ class UniqueFd {
   int fd_ = -1;
 };
 
-}  // namespace plans::socketcan
+}  // namespace plans::io
