@@ -16,3 +16,12 @@ target_compile_definitions(tools_test_plansctl_nmea PRIVATE
 add_dependencies(tools_test_plansctl_nmea plansctl)
 plans_warnings(tools_test_plansctl_nmea)
 gtest_discover_tests(tools_test_plansctl_nmea TEST_PREFIX "tools." DISCOVERY_TIMEOUT 60)
+
+# The API client commands against a real ApiServer started inside the test.
+add_executable(tools_test_plansctl_client test_plansctl_client.cpp)
+target_link_libraries(tools_test_plansctl_client PRIVATE plans_api nlohmann_json::nlohmann_json
+                      GTest::gtest GTest::gtest_main)
+target_compile_definitions(tools_test_plansctl_client PRIVATE PLANSCTL="$<TARGET_FILE:plansctl>")
+add_dependencies(tools_test_plansctl_client plansctl)
+plans_warnings(tools_test_plansctl_client)
+gtest_discover_tests(tools_test_plansctl_client TEST_PREFIX "tools." DISCOVERY_TIMEOUT 60)

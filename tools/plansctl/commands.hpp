@@ -14,9 +14,17 @@ int run_convert(std::span<const std::string> args, std::ostream& out);
 // Reads FILE, or `in` for "-"; invalid lines and the summary go to `err`.
 int run_nmea(std::span<const std::string> args, std::istream& in, std::ostream& out,
              std::ostream& err);
+// API client commands (--url, default http://127.0.0.1:8947): exit 1 when plansd cannot be reached
+// or answers with an error.
+int run_status(std::span<const std::string> args, std::ostream& out);
+int run_position(std::span<const std::string> args, std::ostream& out);
+int run_track(std::span<const std::string> args, std::ostream& out);
 
 extern const char* const geomag_help;
 extern const char* const convert_help;
 extern const char* const nmea_help;
+extern const char* const status_help;
+extern const char* const position_help;
+extern const char* const track_help;
 
 }  // namespace plans::cli

@@ -11,6 +11,11 @@ namespace {
 
 constexpr const char* kUsage = R"(usage: plansctl COMMAND [OPTIONS]
 
+Client of a running plansd (--url URL, default http://127.0.0.1:8947):
+  status    health: overall status, problems, and per sensor last input, rate, frames, errors
+  position  the current position (UTM/UPS, MGRS), heading, speed and their 1σ
+  track     the stored track (--since TIME --until TIME --limit N)
+
 Offline tools (no daemon needed):
   geomag    magnetic field (declination, inclination, H, X, Y, Z, F and rates) from WMM2025 or IGRF-14
   convert   latitude/longitude to UTM (or UPS beyond 84°N / 80°S) and MGRS
@@ -45,6 +50,9 @@ int main(int argc, char** argv) {
          return plans::cli::run_nmea(a, std::cin, out, std::cerr);
        },
        plans::cli::nmea_help},
+      {"status", plans::cli::run_status, plans::cli::status_help},
+      {"position", plans::cli::run_position, plans::cli::position_help},
+      {"track", plans::cli::run_track, plans::cli::track_help},
   };
   for (const auto& c : commands) {
     if (args[0] != c.name) continue;

@@ -1,0 +1,17 @@
+# The HTTP/JSON API of plansd (/api/v1/...) and the JSON form of the filter's snapshot. JSON and HTTP
+# live here, never in filter/ or bus/.
+add_library(plans_api STATIC
+  json.cpp
+  routes.cpp
+  server.cpp
+  time.cpp)
+target_include_directories(plans_api PUBLIC ${PROJECT_SOURCE_DIR})
+# Debian packages cpp-httplib as a compiled library (libcpp-httplib.so) whose header declares classes
+# whose layout depends on the OpenSSL/zlib/Brotli switches it was built with; its pkg-config file
+# carries those defines, so the header is only ever used through it.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CPP_HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)
+find_package(Threads REQUIRED)
+target_link_libraries(plans_api PUBLIC plans_bus plans_filter nlohmann_json::nlohmann_json
+                      PkgConfig::CPP_HTTPLIB Threads::Threads)
+plans_warnings(plans_api)

@@ -1,0 +1,116 @@
+#include "api/routes.hpp"
+
+#include <array>
+#include <charconv>
+#include <exception>
+#include <optional>
+#include <variant>
+#include <string_view>
+
+#include "api/time.hpp"
+
+namespace plans::api {
+
+namespace {
+
+constexpr std::string_view kPosition = "/api/v1/position";
+constexpr std::string_view kState = "/api/v1/state";
+constexpr std::string_view kHealth = "/api/v1/health";
+constexpr std::string_view kTrack = "/api/v1/track";
+constexpr std::array<std::string_view, 4> kPaths{kPosition, kState, kHealth, kTrack};
+
+ApiReply error(int status, std::string_view message) { return {status, error_json(message), {}}; }
+
+struct TrackQuery {
+  std::optional<bus::UtcTime> since, until;
+  int limit = kDefaultTrackLimit;
+};
+
+std::optional<int> parse_int(std::string_view text) {
+  int v = 0;
+  const char* first = text.data();
+  const char* last = first + text.size();
+  const auto [ptr, ec] = std::from_chars(first, last, v);
+  if (ec != std::errc{} || ptr != last || first == last) return std::nullopt;
+  return v;
+}
+
+// The query of /track, or the 400 that says which parameter is wrong.
+std::variant<TrackQuery, ApiReply> parse_track_query(const ApiRequest& request) {
+  TrackQuery q;
+  bool seen_since = false, seen_until = false, seen_limit = false;
+  for (const auto& [key, value] : request.params) {
+    bool* seen = key == "since" ? &seen_since : key == "until" ? &seen_until
+                 : key == "limit" ? &seen_limit : nullptr;
+    if (!seen) {
+      return error(400, "unknown parameter '" + key + "' (expected since, until or limit)");
+    }
+    if (*seen) return error(400, "parameter '" + key + "' given more than once");
+    *seen = true;
+    if (key == "limit") {
+      const auto limit = parse_int(value);
+      if (!limit || *limit < 1 || *limit > kMaxTrackLimit) {
+        return error(400, "limit: '" + value + "' is not an integer in 1.." +
+                              std::to_string(kMaxTrackLimit));
+      }
+      q.limit = *limit;
+      continue;
+    }
+    const auto t = parse_utc(value);
+    if (!t) {
+      return error(400, key + ": '" + value +
+                            "' is not an ISO 8601 time with a zone, such as 2026-01-02T03:04:05Z");
+    }
+    (key == "since" ? q.since : q.until) = t;
+  }
+  if (q.since && q.until && *q.since > *q.until) {
+    return error(400, "since (" + format_utc(*q.since, 6) + ") is after until (" +
+                          format_utc(*q.until, 6) + ")");
+  }
+  return q;
+}
+
+ApiReply track_reply(const ApiRequest& request, const TrackSource* track) {
+  auto parsed = parse_track_query(request);
+  if (auto* bad = std::get_if<ApiReply>(&parsed)) return std::move(*bad);
+  const TrackQuery& q = std::get<TrackQuery>(parsed);
+  if (!track) return error(503, "no track storage configured");
+  try {
+    return {200, track_json(track->query(q.since, q.until, q.limit)), {}};
+  } catch (const std::exception& e) {
+    return error(500, std::string("track storage failed: ") + e.what());
+  }
+}
+
+}  // namespace
+
+bool is_api_path(const std::string& path) {
+  for (const auto p : kPaths) {
+    if (path == p) return true;
+  }
+  return false;
+}
+
+ApiReply route(const ApiRequest& request, const bus::SnapshotPublisher& publisher,
+               const TrackSource* track) {
+  if (!is_api_path(request.path)) {
+    return error(404, "no such endpoint: " + request.path +
+                          " (the API serves /api/v1/position, /state, /health and /track)");
+  }
+  if (request.method != "GET" && request.method != "HEAD") {
+    ApiReply r = error(405, "method " + request.method + " is not allowed on " + request.path +
+                                " (use GET)");
+    r.allow = "GET, HEAD";
+    return r;
+  }
+  if (request.path == kTrack) return track_reply(request, track);
+
+  // One load of the shared pointer: the document is built from one consistent snapshot.
+  const std::shared_ptr<const bus::Snapshot> s = publisher.latest();
+  if (!s) return error(503, "no solution yet");
+  if (request.path == kPosition) return {200, position_json(*s), {}};
+  if (request.path == kState) return {200, state_json(*s), {}};
+  return {200, health_json(*s), {}};
+}
+
+}  // namespace plans::api

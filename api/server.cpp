@@ -1,0 +1,148 @@
+#include "api/server.hpp"
+
+#include <httplib.h>
+#include <sys/socket.h>
+
+#include <atomic>
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <stdexcept>
+
+#include "api/json.hpp"
+#include "api/routes.hpp"
+
+namespace plans::api {
+
+namespace {
+
+constexpr const char* kJson = "application/json";
+
+// The reason phrases of the errors cpp-httplib answers by itself (bad request line, body too
+// large, ...), for the {"error"} body it would otherwise leave empty.
+std::string reason(int status) {
+  switch (status) {
+    case 400: return "bad request (malformed or unsupported request line or headers)";
+    case 413: return "request body too large (the API takes no request bodies)";
+    case 414: return "request URI too long";
+    case 416: return "requested range not satisfiable";
+    case 500: return "internal server error";
+    default: return "HTTP error " + std::to_string(status);
+  }
+}
+
+void send(httplib::Response& res, const ApiReply& reply) {
+  res.status = reply.status;
+  if (!reply.allow.empty()) res.set_header("Allow", reply.allow);
+  // Every answer is the state of one moment: a cache would only serve a stale position.
+  res.set_header("Cache-Control", "no-store");
+  res.set_content(reply.body.dump(), kJson);
+}
+
+}  // namespace
+
+struct ApiServer::Impl {
+  httplib::Server http;
+  const bus::SnapshotPublisher& publisher;
+  const TrackSource* track;
+  std::atomic<bool> listen_returned{false};
+
+  Impl(const bus::SnapshotPublisher& p, const TrackSource* t) : publisher(p), track(t) {}
+
+  void respond(const httplib::Request& req, httplib::Response& res) const {
+    ApiRequest request{req.method, req.path, {}};
+    request.params.assign(req.params.begin(), req.params.end());
+    send(res, route(request, publisher, track));
+  }
+};
+
+ApiServer::ApiServer(const ApiConfig& config, const bus::SnapshotPublisher& publisher,
+                     const TrackSource* track)
+    : config_(config), impl_(std::make_unique<Impl>(publisher, track)) {
+  Impl& impl = *impl_;
+  // Every GET (and HEAD) goes to route(), which answers 404 for paths it does not serve.
+  impl.http.Get(".*", [&impl](const httplib::Request& req, httplib::Response& res) {
+    impl.respond(req, res);
+  });
+  // Called for every answer >= 400, ours included (those already have a body). cpp-httplib's own
+  // ones arrive empty: a 404 means a method without a handler (POST, PUT, …), which route() turns
+  // into 405 on a known path; anything else gets its reason as JSON.
+  using Handled = httplib::Server::HandlerResponse;
+  impl.http.set_error_handler(httplib::Server::HandlerWithResponse(
+      [&impl](const httplib::Request& req, httplib::Response& res) {
+        if (!res.body.empty()) return Handled::Unhandled;
+        if (res.status == 404) {
+          impl.respond(req, res);
+        } else {
+          send(res, {res.status, error_json(reason(res.status)), {}});
+        }
+        return Handled::Handled;
+      }));
+  impl.http.set_exception_handler(
+      [](const httplib::Request&, httplib::Response& res, std::exception_ptr ep) {
+        std::string what = "unknown exception";
+        try {
+          std::rethrow_exception(ep);
+        } catch (const std::exception& e) {
+          what = e.what();
+        } catch (...) {
+        }
+        send(res, {500, error_json("internal error: " + what), {}});
+      });
+  // cpp-httplib's default sets SO_REUSEPORT, which lets a second plansd bind the same port and
+  // silently receive half of the requests. SO_REUSEADDR alone still allows a quick restart while
+  // old connections sit in TIME_WAIT, and makes a busy port an error.
+  impl.http.set_socket_options([](int sock) {
+    const int yes = 1;
+    ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+  });
+  // The API takes no request bodies; refuse big ones early instead of reading them.
+  impl.http.set_payload_max_length(64 * 1024);
+  // An idle keep-alive connection holds a worker until this runs out, and stop() waits for it.
+  impl.http.set_keep_alive_timeout(1);
+}
+
+ApiServer::~ApiServer() { stop(); }
+
+void ApiServer::start() {
+  if (started_) throw std::logic_error("ApiServer::start called twice");
+  if (config_.port < 0 || config_.port > 65535) {
+    throw std::invalid_argument("api port " + std::to_string(config_.port) +
+                                " is outside 0..65535 (0 = any free port)");
+  }
+  started_ = true;
+  errno = 0;
+  httplib::Server& http = impl_->http;
+  const int bound = config_.port == 0 ? http.bind_to_any_port(config_.host)
+                    : http.bind_to_port(config_.host, config_.port) ? config_.port
+                                                                    : -1;
+  if (bound <= 0) {
+    // errno is only meaningful when bind() itself failed; a name that did not resolve leaves
+    // whatever getaddrinfo's file lookups set.
+    const int err = errno;
+    const bool bind_error = err == EADDRINUSE || err == EACCES || err == EADDRNOTAVAIL;
+    throw std::runtime_error("api: cannot listen on " + config_.host + ":" +
+                             std::to_string(config_.port) + ": " +
+                             (bind_error ? std::strerror(err)
+                                         : "not an address of this machine, or unresolvable"));
+  }
+  port_ = bound;
+  Impl& impl = *impl_;
+  thread_ = std::jthread([&impl] {
+    impl.http.listen_after_bind();
+    impl.listen_returned = true;
+  });
+  // httplib's stop() only acts once the listening loop runs; wait for it, so that a stop() right
+  // after start() cannot be lost (and leave the thread listening forever).
+  while (!impl.http.is_running() && !impl.listen_returned) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+}
+
+void ApiServer::stop() {
+  if (!thread_.joinable()) return;
+  impl_->http.stop();
+  thread_.join();
+}
+
+}  // namespace plans::api

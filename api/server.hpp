@@ -1,0 +1,48 @@
+// The HTTP server of plansd: GET /api/v1/position, /state, /health and /track (INTERFACES.md) on
+// its own thread, answering from the filter's latest published snapshot. cpp-httplib stays inside
+// server.cpp, so including this header pulls in neither it nor OpenSSL.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "api/track.hpp"
+#include "bus/snapshot.hpp"
+
+namespace plans::api {
+
+struct ApiConfig {
+  std::string host = "127.0.0.1";  // address (or name) to listen on; "0.0.0.0" for every interface
+  int port = 8947;                 // TCP port 1..65535; 0 picks a free (ephemeral) port
+};
+
+class ApiServer {
+ public:
+  // publisher and track (null: no track storage, /track answers 503) must outlive the server.
+  ApiServer(const ApiConfig& config, const bus::SnapshotPublisher& publisher,
+            const TrackSource* track = nullptr);
+  ~ApiServer();  // stops
+  ApiServer(const ApiServer&) = delete;
+  ApiServer& operator=(const ApiServer&) = delete;
+
+  // Binds and starts serving on a thread of its own; returns once requests are being accepted.
+  // Throws std::runtime_error naming host:port when the address cannot be bound (port in use, not
+  // an address of this machine), std::invalid_argument for a port outside 0..65535, and
+  // std::logic_error if called twice.
+  void start();
+  // Stops accepting, finishes the requests in progress and joins the thread. Idempotent.
+  void stop();
+  // The bound port (the ephemeral one when configured with 0); 0 before start().
+  int port() const { return port_; }
+
+ private:
+  struct Impl;
+  ApiConfig config_;
+  std::unique_ptr<Impl> impl_;
+  int port_ = 0;
+  bool started_ = false;
+  std::jthread thread_;  // last: joined before impl_ (the httplib server it runs) goes away
+};
+
+}  // namespace plans::api

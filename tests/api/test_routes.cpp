@@ -1,0 +1,184 @@
+#include "api/routes.hpp"
+
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "api/time.hpp"
+#include "tests/api/fixtures.hpp"
+
+namespace plans::api {
+namespace {
+
+using test::sample_snapshot;
+using test::sample_time;
+
+// Records what the API asked for, and answers with one point.
+class RecordingTrack : public TrackSource {
+ public:
+  TrackPage query(std::optional<bus::UtcTime> since, std::optional<bus::UtcTime> until,
+                  int limit) const override {
+    ++calls;
+    last_since = since;
+    last_until = until;
+    last_limit = limit;
+    if (fail) throw std::runtime_error("database is locked");
+    TrackPage page;
+    page.points = test::sample_track(1);
+    return page;
+  }
+  mutable int calls = 0;
+  mutable std::optional<bus::UtcTime> last_since, last_until;
+  mutable int last_limit = 0;
+  bool fail = false;
+};
+
+ApiRequest get(std::string path, std::vector<std::pair<std::string, std::string>> params = {}) {
+  return {"GET", std::move(path), std::move(params)};
+}
+
+std::string error_of(const ApiReply& r) {
+  return r.body.value("error", std::string("<no error key>"));
+}
+
+class Routes : public ::testing::Test {
+ protected:
+  void publish() {
+    publisher.publish(std::make_shared<const bus::Snapshot>(sample_snapshot(65.0, 25.0)));
+  }
+  ApiReply track(std::vector<std::pair<std::string, std::string>> params) {
+    return route(get("/api/v1/track", std::move(params)), publisher, &source);
+  }
+  bus::SnapshotPublisher publisher;
+  RecordingTrack source;
+};
+
+TEST_F(Routes, BeforeTheFirstSnapshotEverySnapshotEndpointIs503) {
+  for (const char* path : {"/api/v1/position", "/api/v1/state", "/api/v1/health"}) {
+    const auto r = route(get(path), publisher, nullptr);
+    EXPECT_EQ(r.status, 503) << path;
+    EXPECT_EQ(error_of(r), "no solution yet") << path;
+  }
+}
+
+TEST_F(Routes, ServesTheLatestSnapshot) {
+  publish();
+  auto r = route(get("/api/v1/position"), publisher, nullptr);
+  EXPECT_EQ(r.status, 200);
+  EXPECT_EQ(r.body, position_json(*publisher.latest()));
+  r = route(get("/api/v1/state"), publisher, nullptr);
+  EXPECT_EQ(r.status, 200);
+  EXPECT_EQ(r.body, state_json(*publisher.latest()));
+  r = route(get("/api/v1/health"), publisher, nullptr);
+  EXPECT_EQ(r.status, 200);
+  EXPECT_EQ(r.body, health_json(*publisher.latest()));
+  // A newer snapshot replaces the old one.
+  auto next = sample_snapshot(66.0, 25.0);
+  publisher.publish(std::make_shared<const bus::Snapshot>(next));
+  r = route(get("/api/v1/position"), publisher, nullptr);
+  EXPECT_NEAR(r.body["lat_deg"].get<double>(), 66.0, 1e-12);
+  // HEAD is GET without the body (the HTTP layer drops it).
+  EXPECT_EQ(route({"HEAD", "/api/v1/position", {}}, publisher, nullptr).status, 200);
+}
+
+TEST_F(Routes, UnknownPathIs404NamingIt) {
+  publish();
+  for (const char* path : {"/", "/api/v1", "/api/v1/", "/api/v1/position/", "/api/v2/position",
+                           "/api/v1/POSITION", "/api/v1/tracks"}) {
+    const auto r = route(get(path), publisher, &source);
+    EXPECT_EQ(r.status, 404) << path;
+    EXPECT_NE(error_of(r).find(std::string("no such endpoint: ") + path), std::string::npos)
+        << error_of(r);
+    EXPECT_TRUE(r.allow.empty());
+  }
+}
+
+TEST_F(Routes, OtherMethodsOnKnownPathsAre405WithAllow) {
+  publish();
+  for (const char* method : {"POST", "PUT", "DELETE", "PATCH", "OPTIONS"}) {
+    for (const char* path : {"/api/v1/position", "/api/v1/track"}) {
+      const auto r = route({method, path, {}}, publisher, &source);
+      EXPECT_EQ(r.status, 405) << method << " " << path;
+      EXPECT_EQ(r.allow, "GET, HEAD");
+      EXPECT_NE(error_of(r).find(method), std::string::npos) << error_of(r);
+    }
+  }
+  EXPECT_EQ(source.calls, 0);
+  // An unknown path stays 404 whatever the method.
+  EXPECT_EQ(route({"POST", "/nope", {}}, publisher, &source).status, 404);
+}
+
+TEST_F(Routes, TrackWithoutStorageIs503) {
+  const auto r = route(get("/api/v1/track"), publisher, nullptr);
+  EXPECT_EQ(r.status, 503);
+  EXPECT_EQ(error_of(r), "no track storage configured");
+}
+
+TEST_F(Routes, TrackPassesParsedParametersAndDefaults) {
+  auto r = track({});
+  EXPECT_EQ(r.status, 200);
+  EXPECT_EQ(r.body["points"].size(), 1u);
+  EXPECT_FALSE(source.last_since.has_value());
+  EXPECT_FALSE(source.last_until.has_value());
+  EXPECT_EQ(source.last_limit, kDefaultTrackLimit);
+
+  r = track({{"since", "2026-01-02T03:04:05.678901Z"}, {"until", "2026-01-02T05:04:05+01:00"},
+             {"limit", "10000"}});
+  EXPECT_EQ(r.status, 200) << r.body.dump();
+  EXPECT_EQ(source.last_since, sample_time());
+  EXPECT_EQ(source.last_until, parse_utc("2026-01-02T04:04:05Z"));
+  EXPECT_EQ(source.last_limit, 10000);
+  // since == until is a valid (one-instant) window.
+  EXPECT_EQ(track({{"since", "2026-01-02T00:00:00Z"}, {"until", "2026-01-02"}}).status, 200);
+}
+
+TEST_F(Routes, BadTrackParametersAre400NamingTheParameter) {
+  struct Case {
+    std::vector<std::pair<std::string, std::string>> params;
+    std::string needle;
+  };
+  const std::vector<Case> cases = {
+      {{{"limit", "0"}}, "limit: '0' is not an integer in 1..10000"},
+      {{{"limit", "10001"}}, "limit: '10001' is not an integer in 1..10000"},
+      {{{"limit", "-5"}}, "limit: '-5'"},
+      {{{"limit", "ten"}}, "limit: 'ten'"},
+      {{{"limit", "5x"}}, "limit: '5x'"},
+      {{{"limit", "2.5"}}, "limit: '2.5'"},
+      {{{"limit", ""}}, "limit: ''"},
+      {{{"limit", "99999999999999999999"}}, "limit: '99999999999999999999'"},
+      {{{"since", "yesterday"}}, "since: 'yesterday' is not an ISO 8601 time"},
+      {{{"until", "2026-02-30T00:00:00Z"}}, "until: '2026-02-30T00:00:00Z'"},
+      {{{"since", "2026-01-02T03:04:05"}}, "since: '2026-01-02T03:04:05'"},
+      {{{"since", "2026-01-03T00:00:00Z"}, {"until", "2026-01-02T00:00:00Z"}},
+       "since (2026-01-03T00:00:00.000000Z) is after until (2026-01-02T00:00:00.000000Z)"},
+      {{{"limt", "5"}}, "unknown parameter 'limt' (expected since, until or limit)"},
+      {{{"limit", "5"}, {"limit", "6"}}, "parameter 'limit' given more than once"},
+  };
+  for (const auto& c : cases) {
+    const auto r = track(c.params);
+    EXPECT_EQ(r.status, 400) << c.needle;
+    EXPECT_NE(error_of(r).find(c.needle), std::string::npos) << "error: " << error_of(r);
+  }
+  EXPECT_EQ(source.calls, 0);  // nothing reached storage
+}
+
+TEST_F(Routes, AFailingTrackSourceIs500WithItsMessage) {
+  source.fail = true;
+  const auto r = track({});
+  EXPECT_EQ(r.status, 500);
+  EXPECT_EQ(error_of(r), "track storage failed: database is locked");
+}
+
+TEST(IsApiPath, ExactPathsOnly) {
+  EXPECT_TRUE(is_api_path("/api/v1/position"));
+  EXPECT_TRUE(is_api_path("/api/v1/state"));
+  EXPECT_TRUE(is_api_path("/api/v1/health"));
+  EXPECT_TRUE(is_api_path("/api/v1/track"));
+  EXPECT_FALSE(is_api_path("/api/v1/track/"));
+  EXPECT_FALSE(is_api_path(""));
+}
+
+}  // namespace
+}  // namespace plans::api
