@@ -238,7 +238,8 @@ DrStepResult Navigator::on_odometer(double t_s, const OdometerReading& reading,
   const DrStepResult r = dr_.on_odometer(reading, gyro_heading_rad_, pitch_rad);
   if (t_s <= now_s_) return r;
   const bool moved = r.outcome == DrOutcome::integrated;
-  update_speed(t_s, t_s - now_s_, moved ? r.distance_m : 0.0);
+  // The speed is distance over the odometer's own clock: arrival times jitter, the sensor's do not.
+  update_speed(t_s, moved ? r.dt_s : t_s - now_s_, moved ? r.distance_m : 0.0);
   predict_to(t_s, moved ? r.distance_m : 0.0, r.heading_rad);
 
   // z4: stationary in DG mode, successive gyro headings measure the drift.

@@ -101,7 +101,8 @@ void FilterCore::take(const bus::Measurement& m) {
 void FilterCore::advance(bus::BusTime t) {
   if (now_ && t <= *now_) return;
   now_ = t;
-  if (nav_) {
+  // Only when the odometer has fallen silent: between its readings the filter is advanced by them.
+  if (nav_ && bus::seconds(t) - last_advance_s_ >= kSilentAdvance_s) {
     nav_->on_time(bus::seconds(t));
     last_advance_s_ = bus::seconds(t);
   }

@@ -145,3 +145,26 @@ TEST(TrackCsv, IsTheContractsFormat) {
 
 }  // namespace
 }  // namespace plans::daemon
+
+namespace plans::daemon {
+namespace {
+
+// Live, the filter thread advances the core every 50 ms while it waits for input: between odometer
+// readings that must change nothing (it once reset the speed window: GNSS velocity was rejected with
+// a 2 700 m/s innovation on the vcan rig).
+TEST(FilterCore, AdvancingBetweenOdometerReadingsLeavesTheSpeedAlone) {
+  Drive d;
+  for (int i = 0; i < 240; ++i) {
+    d.run(0.25);
+    for (int k = 1; k <= 4; ++k) d.core.advance(bus::bus_time(d.t + 0.05 * k));
+  }
+  const auto s = d.core.snapshot();
+  EXPECT_NEAR(s->solution.speed_mps, 10.05, 0.05);
+  EXPECT_EQ(s->health, bus::Health::ok);
+  // Silent for longer than the odometer's timeout: then advancing notices it.
+  d.core.advance(bus::bus_time(d.t + 2.0));
+  EXPECT_EQ(d.core.snapshot()->health, bus::Health::fault);
+}
+
+}  // namespace
+}  // namespace plans::daemon
