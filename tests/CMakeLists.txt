@@ -29,6 +29,7 @@ plans_add_tests(sim LIBS plans_sim)
 add_dependencies(sim_test_record plans-sim)  # it runs the program
 plans_add_tests(bus LIBS plans_bus)
 plans_add_tests(daemon LIBS plans_daemon)
+plans_add_tests(storage LIBS plans_storage)
 # Bridge and edge tests: one folder per library, present once the library is.
 foreach(sub io nmea can socketcan serial config api)
   if(TARGET plans_${sub})

@@ -1,0 +1,54 @@
+// Reading the database: the latest snapshot (resume), the latest calibration of each kind, the track
+// for GET /api/v1/track (paginated), fixes and events. Readers run beside the Writer without
+// blocking it (WAL) and never write.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <vector>
+
+#include "storage/rows.hpp"
+#include "storage/sqlite.hpp"
+
+namespace plans::storage {
+
+struct TrackPage {
+  std::vector<TrackRow> rows;  // oldest first
+  // Set when the query stopped at its limit and more rows lie before `until`: the time of the first
+  // row not returned, to pass back as `since` for the next page. Rows sharing that time with rows
+  // already returned come again on the next page (the cursor is a time, as the API's is).
+  std::optional<UtcTime> next_since;
+};
+
+// Every call opens its own read-only connection, so calls from several threads run side by side and
+// always read the file that is at the path now (the Writer recreates a removed file; a connection
+// kept open would go on reading the old one). Opening costs well under a millisecond; the API's
+// requests are far rarer than that. A missing file throws.
+class Reader {
+ public:
+  // The database must exist at kSchemaVersion (open_or_create makes it so). Throws StorageError
+  // naming the file if it is missing, unreadable, or at another schema version.
+  explicit Reader(std::filesystem::path path, std::chrono::milliseconds busy_timeout = std::chrono::seconds(5));
+
+  std::optional<SnapshotRow> latest_snapshot() const;
+  std::optional<CalibrationRow> latest_calibration(CalibrationKind kind) const;
+  // Rows with since <= time <= until (an absent bound is open), oldest first, at most `limit`
+  // (≥ 1, else std::invalid_argument).
+  TrackPage query_track(std::optional<UtcTime> since, std::optional<UtcTime> until, int limit) const;
+  std::vector<FixRow> query_fixes(std::optional<UtcTime> since, std::optional<UtcTime> until, int limit) const;
+  std::vector<EventRow> query_events(std::optional<UtcTime> since, std::optional<UtcTime> until,
+                                     int limit) const;
+  std::int64_t track_count() const;
+
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  Database connect() const;
+
+  std::filesystem::path path_;
+  std::chrono::milliseconds busy_timeout_;
+};
+
+}  // namespace plans::storage
