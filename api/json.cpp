@@ -108,6 +108,8 @@ Json health_json(const bus::Snapshot& s) {
   j["status"] = bus::name(s.health);
   j["time"] = time_or_null(s.time);
   j["problems"] = s.problems;
+  j["start"] = s.start;
+  j["storage"] = s.storage;
   Json sensors;
   for (int i = 0; i < bus::kSensorIds; ++i) {
     const bus::SensorHealth& h = s.sensors[static_cast<std::size_t>(i)];

@@ -108,6 +108,10 @@ ApiReply route(const ApiRequest& request, const bus::SnapshotPublisher& publishe
   // One load of the shared pointer: the document is built from one consistent snapshot.
   const std::shared_ptr<const bus::Snapshot> s = publisher.latest();
   if (!s) return error(503, "no solution yet");
+  // Until the filter has a start position there is no position to give (health says why).
+  if (!s->initialised && request.path != kHealth) {
+    return error(503, "no solution yet: " + (s->problems.empty() ? std::string("starting") : s->problems.front()));
+  }
   if (request.path == kPosition) return {200, position_json(*s), {}};
   if (request.path == kState) return {200, state_json(*s), {}};
   return {200, health_json(*s), {}};

@@ -57,6 +57,8 @@ struct Snapshot {
   std::array<SensorHealth, kSensorIds> sensors{};
   nav::NavigatorStatus navigator;  // per-fusion counts, innovations, test ratios, staleness
   BusStats bus;
+  std::string start;    // how the filter started: "resumed …" or "cold start: <why>"
+  std::string storage;  // "ok", "off", or the storage fault
 };
 
 // The state names in x's order (digest §7), as the API lists them.

@@ -89,6 +89,13 @@ void FilterCore::take(const bus::Measurement& m) {
     ++health_[static_cast<std::size_t>(std::get<bus::Rejected>(m.payload).sensor)].errors;
   }
   const double t_s = bus::seconds(m.time);
+  if (!nav_ && config_.resume) {
+    // The stored state, as if taken gap_s before this first measurement.
+    nav::NavigatorState state = config_.resume->state;
+    state.time_s = t_s - config_.resume->gap_s;
+    nav_.emplace(nav::LateFixNavigator::resume(config_.filter, state, t_s, model_, map_, config_.late));
+    last_advance_s_ = t_s;
+  }
   dispatch(t_s, m.payload);
   // Without odometer readings the filter is still advanced (and the odometer's silence noticed).
   if (nav_ && t_s - last_advance_s_ >= kSilentAdvance_s) {
@@ -194,8 +201,10 @@ bus::Health FilterCore::assess(std::vector<std::string>& problems) const {
     if (static_cast<int>(to) > static_cast<int>(h)) h = to;
     problems.push_back(std::move(why));
   };
+  for (const auto& p : external_problems_) worse(external_health_, p);
   if (!nav_) {
-    worse(bus::Health::fault, config_.start ? "waiting for the odometer" : "no start position: waiting for a fix");
+    worse(bus::Health::fault, config_.start || config_.resume ? "waiting for the odometer"
+                                                              : "no start position: waiting for a fix");
     return h;
   }
   const auto& s = nav_->status();
@@ -215,6 +224,8 @@ std::shared_ptr<const bus::Snapshot> FilterCore::snapshot() const {
   if (now_) s->time = utc_at(*now_);
   s->health = assess(s->problems);
   s->bus = bus_stats_;
+  s->start = config_.start_note;
+  s->storage = storage_;
   for (int i = 0; i < bus::kSensorIds; ++i) {
     const auto& h = health_[static_cast<std::size_t>(i)];
     auto& o = s->sensors[static_cast<std::size_t>(i)];
@@ -236,8 +247,16 @@ std::shared_ptr<const bus::Snapshot> FilterCore::snapshot() const {
   return s;
 }
 
+void FilterCore::emit_state() {
+  if (on_state_ && nav_ && now_) on_state_(nav_->state(), utc_at(*now_));
+}
+
 void FilterCore::emit(bus::BusTime t) {
   const double ts = bus::seconds(t);
+  if (on_state_ && nav_ && ts - last_state_s_ >= config_.state_interval_s) {
+    last_state_s_ = ts;
+    on_state_(nav_->state(), utc_at(t));
+  }
   if (on_snapshot_ && ts - last_publish_s_ >= config_.publish_interval_s) {
     last_publish_s_ = ts;
     on_snapshot_(snapshot());

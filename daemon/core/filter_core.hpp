@@ -23,6 +23,15 @@ struct CoreConfig {
   std::optional<geodesy::Position> start;
   double publish_interval_s = 0.1;  // snapshots, bus time
   double track_interval_s = 1.0;    // track points, bus time
+  // A stored state to resume from (storage's decision), gap_s after it was taken: the filter
+  // starts from it at the first measurement, its covariance grown over the gap.
+  struct Resume {
+    nav::NavigatorState state;
+    double gap_s = 0;
+  };
+  std::optional<Resume> resume;
+  std::string start_note = "cold start";  // what /health says about the start
+  double state_interval_s = 60.0;         // the full state for storage, bus time
 };
 
 // One point of the fused track (the contract's track CSV and the track table).
@@ -40,6 +49,7 @@ class FilterCore {
  public:
   using SnapshotSink = std::function<void(std::shared_ptr<const bus::Snapshot>)>;
   using TrackSink = std::function<void(const TrackPoint&)>;
+  using StateSink = std::function<void(const nav::NavigatorState&, std::optional<bus::UtcTime>)>;
 
   // model and map may be null; if given they must outlive the core.
   FilterCore(CoreConfig config, const geomag::MagneticModel* model, const terrain::ElevationMap* map,
@@ -52,6 +62,14 @@ class FilterCore {
   void advance(bus::BusTime t);
   // Bus statistics to carry in the snapshots (set by whoever owns the queue).
   void set_bus_stats(const bus::BusStats& s) { bus_stats_ = s; }
+  // The full navigator state every state_interval_s (storage's snapshots).
+  void set_state_sink(StateSink sink) { on_state_ = std::move(sink); }
+  // The state now, to the sink (at shutdown).
+  void emit_state();
+  // Health from outside the filter (storage): worst level and its problem lines.
+  void set_external(bus::Health health, std::vector<std::string> problems, std::string storage) {
+    external_health_ = health, external_problems_ = std::move(problems), storage_ = std::move(storage);
+  }
   // Live only: UTC = bus time + offset until the receiver gives UTC (the system clock's idea).
   void set_utc_fallback(std::chrono::microseconds utc_minus_bus) { utc_fallback_ = utc_minus_bus; }
 
@@ -79,6 +97,11 @@ class FilterCore {
   const terrain::ElevationMap* map_;
   SnapshotSink on_snapshot_;
   TrackSink on_track_;
+  StateSink on_state_;
+  bus::Health external_health_ = bus::Health::ok;
+  std::vector<std::string> external_problems_;
+  std::string storage_ = "off";
+  double last_state_s_ = -1e18;
   std::optional<nav::LateFixNavigator> nav_;
   std::array<Health, bus::kSensorIds> health_{};
   bus::BusStats bus_stats_;

@@ -34,6 +34,11 @@ void FilterThread::stop() {
   if (thread_.joinable()) thread_.join();
 }
 
+void FilterThread::set_external(bus::Health health, std::vector<std::string> problems, std::string storage) {
+  std::lock_guard lock(external_mutex_);
+  external_.emplace(health, std::move(problems), std::move(storage));
+}
+
 void FilterThread::run(std::stop_token stop) {
   std::vector<bus::Measurement> in, due;
   auto deliver = [&] {
@@ -45,6 +50,13 @@ void FilterThread::run(std::stop_token stop) {
   bool open = true;
   while (open && !stop.stop_requested()) {
     open = queue_.pop_all(in, std::chrono::milliseconds(50));
+    {
+      std::lock_guard lock(external_mutex_);
+      if (external_) {
+        core_.set_external(std::get<0>(*external_), std::move(std::get<1>(*external_)), std::move(std::get<2>(*external_)));
+        external_.reset();
+      }
+    }
     for (auto& m : in) reorder_.add(std::move(m));
     in.clear();
     reorder_.release(due);
@@ -55,6 +67,7 @@ void FilterThread::run(std::stop_token stop) {
   }
   reorder_.flush(due);
   deliver();
+  core_.emit_state();
   final_ = core_.snapshot();
   publisher_.publish(final_);
 }

@@ -6,7 +6,9 @@
 
 #include <chrono>
 #include <memory>
+#include <mutex>
 #include <thread>
+#include <tuple>
 
 #include "bus/queue.hpp"
 #include "daemon/core/filter_core.hpp"
@@ -25,6 +27,10 @@ class FilterThread {
   FilterThread(const FilterThread&) = delete;
   FilterThread& operator=(const FilterThread&) = delete;
 
+  // Before start(): where the full state goes (every state_interval_s and at stop).
+  void set_state_sink(FilterCore::StateSink sink) { core_.set_state_sink(std::move(sink)); }
+  // Any thread: health from outside the filter (storage), taken by the filter at its next round.
+  void set_external(bus::Health health, std::vector<std::string> problems, std::string storage);
   // Producers push here (any thread). Never blocks; a full queue counts the drop.
   bus::MeasurementQueue& queue() { return queue_; }
   void start();
@@ -42,6 +48,8 @@ class FilterThread {
   bus::Reorderer reorder_;
   std::uint64_t delivered_ = 0;
   std::shared_ptr<const bus::Snapshot> final_;
+  std::mutex external_mutex_;
+  std::optional<std::tuple<bus::Health, std::vector<std::string>, std::string>> external_;
   std::jthread thread_;
 };
 

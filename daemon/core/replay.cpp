@@ -109,6 +109,7 @@ ReplayResult replay(const ReplayOptions& o) {
                              (o.dir / "nmea.log").string() + " exists");
   }
   FilterCore core(o.core, o.model, o.map, o.on_snapshot, o.on_track);
+  if (o.on_state) core.set_state_sink(o.on_state);
   CanIngest can_in(o.layout);
   NmeaIngest nmea_in;
   bus::Reorderer reorder(o.reorder_window);
@@ -140,6 +141,7 @@ ReplayResult replay(const ReplayOptions& o) {
   }
   reorder.flush(due);
   deliver(due);
+  core.emit_state();
   result.final_snapshot = core.snapshot();
   result.can_stats = can_in.stats();
   result.nmea_counters = nmea_in.counters();

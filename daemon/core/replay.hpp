@@ -25,6 +25,7 @@ struct ReplayOptions {
   const terrain::ElevationMap* map = nullptr;
   FilterCore::TrackSink on_track;
   FilterCore::SnapshotSink on_snapshot;
+  FilterCore::StateSink on_state;  // the full state every core.state_interval_s and at the end
 };
 
 struct ReplayResult {

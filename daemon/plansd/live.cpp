@@ -18,6 +18,7 @@
 #include "daemon/core/ingest.hpp"
 #include "daemon/core/recorder.hpp"
 #include "daemon/core/systemd.hpp"
+#include "daemon/plansd/persistence.hpp"
 #include "daemon/plansd/setup.hpp"
 
 namespace plans::plansd {
@@ -71,9 +72,15 @@ int run_live(const config::DaemonConfig& c, daemon::Logger& log) {
     log.notice("recording the raw traffic into " + c.record.dir.string());
   }
 
+  auto core = core_config(c);
+  Persistence storage(c, core, log);  // decides resume or cold start into core
   bus::SnapshotPublisher publisher;
-  daemon::FilterThread filter(core_config(c), &data->model, &data->map, c.bus.queue_capacity,
-                              std::chrono::microseconds(std::llround(c.bus.reorder_window_s * 1e6)), publisher);
+  daemon::FilterThread filter(core, &data->model, &data->map, c.bus.queue_capacity,
+                              std::chrono::microseconds(std::llround(c.bus.reorder_window_s * 1e6)), publisher,
+                              [&storage](const daemon::TrackPoint& p) { storage.track(p); });
+  filter.set_state_sink([&storage](const nav::NavigatorState& s, std::optional<bus::UtcTime> utc) {
+    storage.state(s, utc);
+  });
   filter.start();
 
   std::unique_ptr<socketcan::CanReceiver> can;
@@ -140,7 +147,8 @@ int run_live(const config::DaemonConfig& c, daemon::Logger& log) {
 
   std::unique_ptr<api::ApiServer> server;
   if (c.api.enabled) {
-    server = std::make_unique<api::ApiServer>(api::ApiConfig{c.api.listen.host, c.api.listen.port}, publisher);
+    server = std::make_unique<api::ApiServer>(api::ApiConfig{c.api.listen.host, c.api.listen.port}, publisher,
+                                              &storage);
     server->start();
     log.info("API listening on " + config::format_listen_address(c.api.listen) + " (port " +
              std::to_string(server->port()) + ")");
@@ -179,6 +187,10 @@ int run_live(const config::DaemonConfig& c, daemon::Logger& log) {
     if (receiver && c.receiver.aiding && snap) {
       if (auto line = aiding_sentence(*snap)) receiver->write_line(*line);
     }
+    {
+      auto [health, problems, state] = storage.health();
+      filter.set_external(health, std::move(problems), std::move(state));
+    }
     notifier.watchdog();
     if (std::chrono::steady_clock::now() - last_status >= std::chrono::seconds(10)) {
       last_status = std::chrono::steady_clock::now();
@@ -189,7 +201,8 @@ int run_live(const config::DaemonConfig& c, daemon::Logger& log) {
   if (server) server->stop();
   if (can) can->stop();
   if (receiver) receiver->stop();
-  filter.stop();
+  filter.stop();  // its final state goes to storage
+  if (!storage.flush()) log.warning("storage: not everything could be written before the stop");
   log.notice("final state: " + status_line(filter.final_snapshot().get()));
   return exit_status;
 }

@@ -13,12 +13,13 @@
 #include "daemon/core/log.hpp"
 #include "daemon/core/replay.hpp"
 #include "daemon/plansd/live.hpp"
+#include "daemon/plansd/persistence.hpp"
 #include "daemon/plansd/setup.hpp"
 
 namespace {
 
-constexpr const char* kUsage = R"(usage: plansd [--config FILE] [--record DIR] [--listen HOST:PORT]
-       plansd --replay DIR [--config FILE] [--track-csv FILE]
+constexpr const char* kUsage = R"(usage: plansd [--config FILE] [--record DIR] [--listen HOST:PORT] [--db FILE]
+       plansd --replay DIR [--config FILE] [--db FILE] [--track-csv FILE]
        plansd --check-config FILE
        plansd --print-config [--config FILE]
 
@@ -30,6 +31,8 @@ extended Kalman filter; the solution is served over HTTP/JSON (default 127.0.0.1
                       Default /etc/plans/plansd.toml when it exists, else the built-in defaults.
   --record DIR        also write the raw traffic to DIR/can.log and DIR/nmea.log (replayable)
   --listen HOST:PORT  the API's address, overriding [api] listen
+  --db FILE           the SQLite database, overriding [storage] database (default
+                      /var/lib/plans/plans.db); with --replay the session is stored in it
   --replay DIR        run a recorded session (DIR/can.log, DIR/nmea.log; DIR/session.toml is read as
                       the configuration when --config is not given) as fast as the CPU allows, then
                       exit; prints a summary on stderr
@@ -44,7 +47,7 @@ Exit status: 0 done, 1 failed (bad configuration, data or input), 2 bad usage.
 )";
 
 struct Options {
-  std::optional<std::filesystem::path> config, record, replay, track_csv, check;
+  std::optional<std::filesystem::path> config, record, replay, track_csv, check, db;
   std::optional<std::string> listen;
   bool print_config = false;
 };
@@ -58,7 +61,7 @@ Options parse(const std::vector<std::string>& args) {
   Options o;
   const std::map<std::string, std::optional<std::filesystem::path> Options::*> paths{
       {"--config", &Options::config}, {"--record", &Options::record}, {"--replay", &Options::replay},
-      {"--track-csv", &Options::track_csv}, {"--check-config", &Options::check}};
+      {"--track-csv", &Options::track_csv}, {"--check-config", &Options::check}, {"--db", &Options::db}};
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     if (a == "--print-config") {
@@ -90,6 +93,7 @@ plans::config::DaemonConfig configuration(const Options& o) {
   auto c = file ? plans::config::load_config(*file) : plans::config::default_config();
   if (o.listen) c.api.listen = plans::config::parse_listen_address(*o.listen);
   if (o.record) c.record.dir = *o.record;
+  if (o.db) c.storage.database = *o.db;
   return c;
 }
 
@@ -115,8 +119,18 @@ int replay(const Options& o, const plans::config::DaemonConfig& c, plans::daemon
   ro.reorder_window = std::chrono::microseconds(std::llround(c.bus.reorder_window_s * 1e6));
   ro.model = &data->model;
   ro.map = &data->map;
-  if (csv) ro.on_track = [csv](const daemon::TrackPoint& p) { *csv << daemon::track_csv_line(p) << "\n"; };
+  // With --db the session is also stored, as plansd would have stored it live.
+  std::unique_ptr<plansd::Persistence> storage;
+  if (o.db) storage = std::make_unique<plansd::Persistence>(c, ro.core, log);
+  ro.on_track = [csv, &storage](const daemon::TrackPoint& p) {
+    if (csv) *csv << daemon::track_csv_line(p) << "\n";
+    if (storage) storage->track(p);
+  };
+  if (storage) {
+    ro.on_state = [&storage](const nav::NavigatorState& s, std::optional<bus::UtcTime> utc) { storage->state(s, utc); };
+  }
   const auto r = daemon::replay(ro);
+  if (storage && !storage->flush()) log.warning("storage: not everything could be written");
   if (csv) csv->flush();
   for (const auto& bad : r.bad_lines) log.warning(bad);
   char summary[320];

@@ -10,6 +10,7 @@ daemon::CoreConfig core_config(const config::DaemonConfig& c) {
   core.late = c.filter.late_fix;
   core.start = c.filter.start;
   core.track_interval_s = c.storage.track_interval_s;
+  core.state_interval_s = c.storage.snapshot_interval_s;
   return core;
 }
 

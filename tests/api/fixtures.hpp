@@ -24,6 +24,7 @@ inline bus::UtcTime sample_time() {
 
 inline bus::Snapshot sample_snapshot(double lat_deg, double lon_deg) {
   bus::Snapshot s;
+  s.initialised = true;
   s.time = sample_time();
   s.bus_time_s = 4321.25;
   s.solution.time_s = 4321.25;

@@ -182,3 +182,23 @@ TEST(IsApiPath, ExactPathsOnly) {
 
 }  // namespace
 }  // namespace plans::api
+
+namespace plans::api {
+namespace {
+
+TEST(RoutesBeforeTheFilterStarts, PositionAndStateAre503WithTheReasonAndHealthAnswers) {
+  bus::SnapshotPublisher pub;
+  auto s = std::make_shared<bus::Snapshot>();
+  s->problems = {"no start position: waiting for a fix"};
+  pub.publish(s);
+  const auto p = route({"GET", "/api/v1/position", {}}, pub, nullptr);
+  EXPECT_EQ(p.status, 503);
+  EXPECT_EQ(p.body["error"], "no solution yet: no start position: waiting for a fix");
+  EXPECT_EQ(route({"GET", "/api/v1/state", {}}, pub, nullptr).status, 503);
+  const auto h = route({"GET", "/api/v1/health", {}}, pub, nullptr);
+  EXPECT_EQ(h.status, 200);
+  EXPECT_EQ(h.body["status"], "fault");
+}
+
+}  // namespace
+}  // namespace plans::api

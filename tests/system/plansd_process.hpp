@@ -57,7 +57,11 @@ struct Result {
 };
 inline Result run(const std::vector<std::string>& argv) {
   std::string cmd;
-  for (const auto& a : argv) cmd += "'" + a + "' ";
+  for (const auto& a : argv) {
+    std::string quoted;  // single-quoted for sh, with ' as '\''
+    for (char c : a) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    cmd += "'" + quoted + "' ";
+  }
   cmd += "2>&1";
   Result r;
   FILE* p = ::popen(cmd.c_str(), "r");
