@@ -97,6 +97,9 @@ using Payload = std::variant<OdometerSample, GyroSample, MagneticHeadingSample, 
 struct Measurement {
   BusTime time;
   Payload payload;
+  // false for the second and later measurements one frame or sentence produced (an RMC gives its
+  // UTC and a velocity): the health counts frames, not measurements.
+  bool counts_as_frame = true;
 };
 
 // The sensor a measurement belongs to, for the health accounting.

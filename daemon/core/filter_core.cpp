@@ -54,6 +54,12 @@ void FilterCore::count(bus::SensorId s, bool good, bus::BusTime t) {
     ++h.errors;
     return;
   }
+  count_good(s, t);
+}
+
+void FilterCore::count_good(bus::SensorId s, bus::BusTime t) {
+  auto& h = health_[static_cast<std::size_t>(s)];
+  if (h.last_good == t && !h.recent.empty() && h.recent.back() == t) return;  // one frame, one rate tick
   h.last_good = t;
   h.recent.push_back(t);
   const auto window = bus::bus_time(kRateWindow_s).time_since_epoch();
@@ -83,7 +89,9 @@ void FilterCore::take(const bus::Measurement& m) {
   if (now_ && m.time < *now_) return;  // the Reorderer guarantees order; a bug otherwise
   now_ = m.time;
   const bool rejected = std::holds_alternative<bus::Rejected>(m.payload);
-  if (!rejected || !std::get<bus::Rejected>(m.payload).counter_only) {
+  if (!m.counts_as_frame) {
+    if (!rejected) count_good(bus::sensor_of(m.payload), m.time);  // the same frame: its time only
+  } else if (!rejected || !std::get<bus::Rejected>(m.payload).counter_only) {
     count(bus::sensor_of(m.payload), !rejected, m.time);
   } else {
     ++health_[static_cast<std::size_t>(std::get<bus::Rejected>(m.payload).sensor)].errors;

@@ -85,6 +85,7 @@ class FilterCore {
     std::deque<bus::BusTime> recent;  // good inputs in the last rate window
   };
   void count(bus::SensorId s, bool good, bus::BusTime t);
+  void count_good(bus::SensorId s, bus::BusTime t);
   void dispatch(double t_s, const bus::Payload& p);
   void start_at(double t_s, const geodesy::Position& p, double sigma_m);
   std::optional<bus::UtcTime> utc_at(bus::BusTime t) const;

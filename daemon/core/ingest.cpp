@@ -112,6 +112,14 @@ void NmeaIngest::sentence(bus::BusTime t, const nmea::ParseResult& r, std::vecto
   }
   const auto& s = *r.sentence;
   const auto when = dates_.update(s);  // full UTC of a dated sentence (RMC, ZDA), else nullopt
+  const std::size_t first = out.size();
+  struct FrameMarker {  // one sentence, one frame: whatever it produced after the first is not
+    std::vector<bus::Measurement>& out;
+    std::size_t first;
+    ~FrameMarker() {
+      for (std::size_t i = first + 1; i < out.size(); ++i) out[i].counts_as_frame = false;
+    }
+  } marker{out, first};
   std::visit(
       Overloaded{
           [&](const nmea::Zda&) { utc(t, when, out); },

@@ -91,7 +91,7 @@ TEST(PlansdOnVcan, NavigatesFromRealFramesThroughCorruptionAFloodAndAWallClockJu
   ::fcntl(slave, F_SETFD, FD_CLOEXEC);
   const int port = free_port();
   write_file(dir / "plansd.toml", read_text(dir / "s" / "session.toml") + "[can]\ninterface = \"vcan0\"\n[receiver]\ndevice = \"" +
-                                      std::string(name) + "\"\n[api]\nlisten = \"127.0.0.1:" + std::to_string(port) + "\"\n");
+                                      std::string(name) + "\"\n[api]\nlisten = \"127.0.0.1:" + std::to_string(port) + "\"\n[storage]\ndatabase = \"" + (dir / "plans.db").string() + "\"\n");
   Plansd d(PLANSD, {"--config", (dir / "plansd.toml").string()});
   ASSERT_TRUE(d.wait_for("CAN vcan0 up")) << d.log();
   ASSERT_TRUE(d.wait_for("plansd started")) << d.log();
