@@ -27,6 +27,9 @@ plans_add_tests(filter LIBS plans_filter)
 plans_add_tests(geodata LIBS plans_geodata GDAL::GDAL)  # the tests write rasters with GDAL
 plans_add_tests(sim LIBS plans_sim)
 add_dependencies(sim_test_record plans-sim)  # it runs the program
+if(CMAKE_BUILD_TYPE STREQUAL "Sanitize")
+  target_compile_definitions(sim_test_report_bar PRIVATE PLANS_SANITIZE_BUILD=1)
+endif()
 plans_add_tests(bus LIBS plans_bus)
 plans_add_tests(daemon LIBS plans_daemon)
 plans_add_tests(storage LIBS plans_storage)

@@ -7,6 +7,7 @@
 // docs/accuracy.md has the same numbers (plans-sim accuracy).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 
 #include "sim/monte_carlo.hpp"
@@ -21,6 +22,12 @@ TEST_P(ReportBar, SensorsAsHardPlansAsGoodUncertaintyHonest) {
   ASSERT_TRUE(s.report);
   const auto& rep = *s.report;
   MonteCarloOptions o;  // 20 × 24 h, seed 1
+#ifdef PLANS_SANITIZE_BUILD
+  // Under ASan+UBSan the same code runs on a short Monte Carlo (the full one would take a quarter of
+  // an hour there); the bar itself is asserted by the release build's run of this test.
+  o.runs = 2;
+  o.hours = 3;
+#endif
   const auto r = monte_carlo(s, sensor_model(s), Environment::load(s), o);
   const auto& m = r.summary;
   std::printf("%s: position %.0f (report %.0f) m, heading %.2f (%.2f) deg, DR %.0f (%.0f) m, gyro %.2f (%.2f), "
@@ -28,6 +35,12 @@ TEST_P(ReportBar, SensorsAsHardPlansAsGoodUncertaintyHonest) {
               s.name.c_str(), m.plans_position_m, rep.plans_position_m, m.plans_heading_deg, rep.plans_heading_deg,
               m.dr_position_m, rep.dr_position_m, m.gyro_heading_deg, rep.gyro_heading_deg, m.flux_heading_deg,
               rep.flux_heading_deg, m.containment95, m.nees, m.fix_interval_min, r.wall_s);
+#ifdef PLANS_SANITIZE_BUILD
+  EXPECT_GT(m.samples, 0);
+  EXPECT_TRUE(std::isfinite(m.plans_position_m) && std::isfinite(m.nees));
+  EXPECT_LT(m.plans_position_m, m.dr_position_m + 1000.0);
+  return;
+#endif
   EXPECT_GE(m.dr_position_m, 0.65 * rep.dr_position_m);
   EXPECT_GE(m.gyro_heading_deg, 0.65 * rep.gyro_heading_deg);
   EXPECT_GE(m.flux_heading_deg, 0.65 * rep.flux_heading_deg);
