@@ -86,7 +86,7 @@ void FilterCore::on_utc(bus::BusTime t, bus::UtcTime utc) {
 }
 
 void FilterCore::take(const bus::Measurement& m) {
-  if (now_ && m.time < *now_) return;  // the Reorderer guarantees order; a bug otherwise
+  if (now_ && m.time < *now_) return;  // the Reorderer guarantees the order; a bug otherwise
   now_ = m.time;
   const bool rejected = std::holds_alternative<bus::Rejected>(m.payload);
   if (!m.counts_as_frame) {

@@ -60,10 +60,13 @@ void FilterThread::run(std::stop_token stop) {
     for (auto& m : in) reorder_.add(std::move(m));
     in.clear();
     reorder_.release(due);
-    // The clock moves on even when nothing arrives: what is older than the window is due now.
-    reorder_.release_until(bus_now() - window_, due);
+    // The clock moves on even when nothing arrives: what is older than the window is due now. One
+    // reading of the clock for both, or a measurement stamped between two readings would be released
+    // by the reorder stage after the core had already moved past it (and dropped uncounted).
+    const bus::BusTime horizon = bus_now() - window_;
+    reorder_.release_until(horizon, due);
     deliver();
-    core_.advance(bus_now() - window_);
+    core_.advance(horizon);
   }
   reorder_.flush(due);
   deliver();
