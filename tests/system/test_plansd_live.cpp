@@ -4,6 +4,7 @@
 #include <pty.h>
 #include <sys/un.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -130,9 +131,20 @@ TEST(PlansdLive, ServesTheReceiversFixesSurvivesUnpluggingAndStopsGracefully) {
   const std::string aiding = pty->read_available();
   EXPECT_NE(aiding.find("$PPLVH,"), std::string::npos) << aiding;
 
-  // KNOWN PROBLEM, left open in the daemon issue: sentences written faster than the real pace (a
-  // burst) reach plansd only in part on this rig (its own recording of one run held 46 of 112 lines;
-  // the same bytes framed in-process all arrive), so bursts are not asserted here yet.
+  // A burst: 30 cycles at once (more than the pty holds), garbage between them, a bad checksum.
+  std::string burst;
+  for (int i = 0; i < 30; ++i, tod += 1.0) burst += cycle(tod, 74.7001, -95.0) + (i % 10 == 0 ? "\x01\x02junk" : "");
+  burst += "$GPGGA,bad*00\r\n";
+  const auto before = get_json(port, "/api/v1/health");
+  ASSERT_TRUE(before) << d.log();
+  const auto frames_before = (*before)["sensors"]["receiver"]["frames"].get<std::uint64_t>();
+  const auto errors_before = (*before)["sensors"]["receiver"]["errors"].get<std::uint64_t>();
+  pty->write(burst);
+  EXPECT_TRUE(wait_json(port, "/api/v1/health", [&](const auto& j) {
+    return j["sensors"]["receiver"]["frames"].template get<std::uint64_t>() >= frames_before + 90 &&
+           j["sensors"]["receiver"]["errors"].template get<std::uint64_t>() >= errors_before + 1;
+  })) << d.log() << get_json(port, "/api/v1/health")->dump();
+
   // Unplugged: the pty goes away; a new one appears under the same name.
   pty->close();
   ASSERT_TRUE(d.wait_for("receiver " + link.string() + ":")) << d.log();
@@ -162,6 +174,8 @@ TEST(PlansdLive, ServesTheReceiversFixesSurvivesUnpluggingAndStopsGracefully) {
   EXPECT_NE(d.log().find("final state:"), std::string::npos);
   const std::string recorded = read_text(dir / "rec" / "nmea.log");
   EXPECT_NE(recorded.find("$GPGGA,120000.00"), std::string::npos) << recorded.substr(0, 300);
+  // Every line written reached plansd: 4 paced cycles, the burst's 30 and its bad line, 3 after the replug.
+  EXPECT_EQ(std::count(recorded.begin(), recorded.end(), '\n'), 3 * (4 + 30 + 3) + 1) << recorded;
   if (!HasFailure()) std::filesystem::remove_all(dir);
 }
 
