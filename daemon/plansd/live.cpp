@@ -61,6 +61,9 @@ int run_live(const config::DaemonConfig& c, daemon::Logger& log) {
   sigemptyset(&signals);
   for (int s : {SIGTERM, SIGINT, SIGHUP}) sigaddset(&signals, s);
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  // A file-size limit (RLIMIT_FSIZE) reached by the database must be a storage fault (EFBIG), which
+  // storage reports and recovers from, not the default SIGXFSZ that kills the daemon.
+  ::signal(SIGXFSZ, SIG_IGN);
 
   daemon::Notifier notifier;
   const auto data = load_data(c);
