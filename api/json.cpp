@@ -28,16 +28,6 @@ double lon_deg_pm180(double lon_rad) {
 
 }  // namespace
 
-std::string_view name(nav::GyroMode mode) {
-  switch (mode) {
-    case nav::GyroMode::off: return "off";
-    case nav::GyroMode::settling: return "settling";
-    case nav::GyroMode::gyrocompass: return "gyrocompass";
-    case nav::GyroMode::directional: return "directional";
-  }
-  return "?";
-}
-
 double heading_deg_0_360(double heading_rad) {
   double d = std::fmod(heading_rad * kRadToDeg, 360.0);
   if (d < 0) d += 360.0;

@@ -16,9 +16,6 @@ namespace plans::api {
 // Objects keep their keys in the order written, so a human reading the output sees the contract's.
 using Json = nlohmann::ordered_json;
 
-// "off", "settling", "gyrocompass" or "directional".
-std::string_view name(nav::GyroMode mode);
-
 // GET /api/v1/position:
 //   time         ISO 8601 UTC with milliseconds ("2026-01-02T03:04:05.678Z"); null until UTC is
 //                known

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "filter/overloaded.hpp"
+
 namespace plans::nav {
 
 namespace {
@@ -14,12 +16,6 @@ NavigatorConfig inner(NavigatorConfig c) {
   c.transit_max_age_s = std::min(c.transit_max_age_s, kInnerHistory_s);
   return c;
 }
-template <class... F>
-struct Overloaded : F... {
-  using F::operator()...;
-};
-template <class... F>
-Overloaded(F...) -> Overloaded<F...>;
 }  // namespace
 
 LateFixNavigator::LateFixNavigator(const NavigatorConfig& config, const geodesy::Position& start,
@@ -102,10 +98,19 @@ void LateFixNavigator::on_baro(double t_s, double pressure_pa) { take(t_s, Baro{
 void LateFixNavigator::on_gnss_position(double t_s, double lat_rad, double lon_rad,
                                         std::optional<double> height_msl_m, double hdop, double vdop) {
   take(t_s, GnssDop{lat_rad, lon_rad, height_msl_m, hdop, vdop});
+  record_fix(nav_.last_fix());
 }
 void LateFixNavigator::on_gnss_position(double t_s, double lat_rad, double lon_rad,
                                         std::optional<double> height_msl_m, const Navigator::GnssSigma& sigma) {
   take(t_s, GnssSig{lat_rad, lon_rad, height_msl_m, sigma});
+  record_fix(nav_.last_fix());
+}
+
+void LateFixNavigator::record_fix(const std::optional<FixReport>& report) {
+  if (!report) return;
+  const long sequence = last_fix_ ? last_fix_->sequence + 1 : 1;
+  last_fix_ = report;
+  last_fix_->sequence = sequence;
 }
 void LateFixNavigator::on_gnss_velocity(double t_s, double vn_mps, double ve_mps) {
   take(t_s, GnssVel{vn_mps, ve_mps});
@@ -122,12 +127,14 @@ void LateFixNavigator::on_transit_fix(double t_s, double lat_rad, double lon_rad
   const bool too_old = last_t_s_ - t_s > max_delay_s_ || t_s <= checkpoints_.front().t_s;
   if (too_old) {  // the navigator refuses and counts it; nothing to replay
     nav_.on_transit_fix(t_s, lat_rad, lon_rad, max_elevation_rad, direction, side, static_sigma_m);
+    record_fix(nav_.last_fix());
     return;
   }
   auto at = std::upper_bound(log_.begin(), log_.end(), t_s,
                              [](double t, const Input& in) { return t < in.t_s; });
   if (recent) {  // within the navigator's own history: fused now
     apply(nav_, *log_.insert(at, Input{t_s, fix}));
+    record_fix(nav_.last_fix());
     return;
   }
   // Back to the newest checkpoint before the TCA, then forward through the log with the fix
@@ -138,7 +145,7 @@ void LateFixNavigator::on_transit_fix(double t_s, double lat_rad, double lon_rad
   Navigator nav = cp->nav;
   const double from = cp->t_s;
   checkpoints_.erase(std::next(cp), checkpoints_.end());
-  log_.insert(at, Input{t_s, fix});
+  const auto inserted = log_.insert(at, Input{t_s, fix});
   double last = from;
   for (auto it = std::upper_bound(log_.begin(), log_.end(), from,
                                   [](double t, const Input& in) { return t < in.t_s; });
@@ -147,6 +154,7 @@ void LateFixNavigator::on_transit_fix(double t_s, double lat_rad, double lon_rad
       checkpoints_.push_back({last, nav});
     }
     apply(nav, *it);
+    if (it == inserted) record_fix(nav.last_fix());
     last = std::max(last, it->t_s);
   }
   nav_ = std::move(nav);

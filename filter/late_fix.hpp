@@ -64,6 +64,9 @@ class LateFixNavigator {
   Solution solution() const { return nav_.solution(); }
   Navigator::Aiding aiding() const { return nav_.aiding(); }
   const NavigatorStatus& status() const { return nav_.status(); }
+  // The latest position fix's outcome as it was fused (a late Transit fix's from its replay; a fix
+  // replayed again later keeps the report it was given when it came). Numbered 1, 2, … here.
+  const std::optional<FixReport>& last_fix() const { return last_fix_; }
   long replays() const { return replays_; }  // late fixes fused by replay
   std::size_t log_size() const { return log_.size(); }
 
@@ -99,6 +102,7 @@ class LateFixNavigator {
   void take(double t_s, Kind kind);
   static void apply(Navigator& nav, const Input& in);
   void checkpoint_if_due(double t_s);
+  void record_fix(const std::optional<FixReport>& report);
   void prune();
 
   Navigator nav_;
@@ -108,6 +112,7 @@ class LateFixNavigator {
   std::deque<Checkpoint> checkpoints_;
   double last_t_s_;
   long replays_ = 0;
+  std::optional<FixReport> last_fix_;
 };
 
 }  // namespace plans::nav

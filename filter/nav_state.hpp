@@ -40,5 +40,15 @@ enum class GyroMode {
   gyrocompass,    // GC: bounded Markov heading error x5, x4 removed
   directional,    // DG: drifting heading, drift-rate state x4
 };
+// "off", "settling", "gyrocompass", "directional": the API's, the database's and the logs' names.
+constexpr std::string_view name(GyroMode mode) {
+  switch (mode) {
+    case GyroMode::off: return "off";
+    case GyroMode::settling: return "settling";
+    case GyroMode::gyrocompass: return "gyrocompass";
+    case GyroMode::directional: return "directional";
+  }
+  return "?";
+}
 
 }  // namespace plans::nav

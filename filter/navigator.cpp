@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 
 namespace plans::nav {
 namespace {
@@ -219,6 +221,7 @@ void Navigator::update_mode() {
 }
 
 void Navigator::on_gyro(double t_s, double heading_rad, GyroMode unit_mode, bool fault) {
+  if (config_.gyro_misalignment_rad != 0.0) heading_rad = wrap_two_pi(heading_rad + config_.gyro_misalignment_rad);
   gyro_valid_ = !fault && unit_mode != GyroMode::off;
   if (gyro_valid_) gyro_heading_rad_ = heading_rad;
   unit_mode_ = unit_mode;
@@ -289,7 +292,10 @@ void Navigator::on_magnetic_heading(double t_s, double magnetic_heading_rad) {
   // Declination error grows as the field weakens: σ = variation / H (report §3.2), at most 90°.
   const double sigma3 = std::min(config_.field_variation_nt / field.h_nt, geodesy::pi / 2);
   config_.process.mag_heading.variance = sigma3 * sigma3;
-  const double true_magnetic = magnetic_heading_rad + field.declination_deg * geodesy::deg;
+  const double declination_rad = field.declination_deg * geodesy::deg;
+  const double true_magnetic =
+      config_.magnetic_deviation ? config_.magnetic_deviation->corrected_heading_rad(magnetic_heading_rad, declination_rad)
+                                 : magnetic_heading_rad + declination_rad;
   const auto mean = prefilter_.add(true_magnetic, dr_.dr_heading_rad(gyro_heading_rad_));
   if (!mean) return;
   const double r3 = magnetic_noise_variance(config_.magnetic_noise, field.h_nt, speed_mps_,
@@ -347,7 +353,8 @@ void Navigator::on_gnss_position(double t_s, double lat_rad, double lon_rad,
   heard(Sensor::gnss, t_s);
   const Offset d = offset_from_dr(lat_rad, lon_rad);
   const auto m = gnss_position(d.north_m, d.east_m, sigma.north_m, sigma.east_m);
-  apply(Fusion::gnss_position, {m.north, m.east});
+  const Applied applied = apply(Fusion::gnss_position, {m.north, m.east});
+  report_fix(Fusion::gnss_position, t_s, lat_rad, lon_rad, std::sqrt((m.north.r + m.east.r) / 2), &applied, {});
   if (height_msl_m && map_ != nullptr) {
     const auto map = map_height(lat_rad, lon_rad);
     if (map) {
@@ -378,6 +385,8 @@ void Navigator::on_transit_fix(double t_s, double lat_rad, double lon_rad, doubl
                                         [](const Past& p, double t) { return p.t_s < t; });
     if (history_.empty() || t_s < history_.front().t_s || later == history_.end()) {
       ++st.rejected;  // older than the history: the DR solution of that time is gone
+      report_fix(Fusion::transit, t_s, lat_rad, lon_rad, std::numeric_limits<double>::quiet_NaN(), nullptr,
+                 "closest approach older than the filter's history");
       return;
     }
     then = *later;
@@ -393,6 +402,8 @@ void Navigator::on_transit_fix(double t_s, double lat_rad, double lon_rad, doubl
                         : transit::TransitSensitivity{};
   if (!geometry.usable() || !sens.ok()) {
     ++st.rejected;
+    report_fix(Fusion::transit, t_s, lat_rad, lon_rad, std::numeric_limits<double>::quiet_NaN(), nullptr,
+               "pass geometry unusable (elevation or direction)");
     return;
   }
   // The DR displacement since closest approach, excluding the filter's corrections.
@@ -413,23 +424,51 @@ void Navigator::on_transit_fix(double t_s, double lat_rad, double lon_rad, doubl
   m.north.h(kSpeedFactor) -= dn;
   m.east.h(kGyroHeading) -= dn;
   m.east.h(kSpeedFactor) -= de;
-  apply(Fusion::transit, {m.north, m.east});
+  const Applied applied = apply(Fusion::transit, {m.north, m.east});
+  report_fix(Fusion::transit, t_s, lat_rad, lon_rad, std::sqrt((m.north.r + m.east.r) / 2), &applied, {});
 }
 
-void Navigator::apply(Fusion type, std::initializer_list<ScalarMeasurement> set) {
+Navigator::Applied Navigator::apply(Fusion type, std::initializer_list<ScalarMeasurement> set) {
   const auto i = static_cast<std::size_t>(type);
   FusionStatus& st = status_.fusion[i];
-  bool any = false;
+  Applied applied;
+  std::size_t k = 0;
   for (const auto& m : set) {
     const auto out = ekf_.update(m.z, m.h, m.r, config_.gate_sigma[i]);
     st.last_innovation = out.innovation;
     st.last_test_ratio = out.test_ratio;
     out.accepted ? ++st.accepted : ++st.rejected;
-    any = any || out.accepted;
+    applied.any = applied.any || out.accepted;
+    if (k < applied.outcome.size()) applied.outcome[k++] = out;
   }
   // Fold the estimates into the DR solution only after the whole set: every z of the set was formed
   // against the DR solution as it was before it.
-  if (any) feed_back();
+  if (applied.any) feed_back();
+  return applied;
+}
+
+void Navigator::report_fix(Fusion type, double t_s, double lat_rad, double lon_rad, double sigma_m,
+                           const Applied* applied, std::string reason) {
+  FixReport r;
+  r.sequence = last_fix_ ? last_fix_->sequence + 1 : 1;
+  r.type = type, r.t_s = t_s, r.lat_rad = lat_rad, r.lon_rad = lon_rad, r.sigma_m = sigma_m;
+  r.innovation_north_m = r.innovation_east_m = std::numeric_limits<double>::quiet_NaN();
+  if (applied) {
+    r.innovation_north_m = applied->outcome[0].innovation;
+    r.innovation_east_m = applied->outcome[1].innovation;
+    r.test_ratio = std::max(applied->outcome[0].test_ratio, applied->outcome[1].test_ratio);
+    r.accepted = applied->any;
+    if (!r.accepted) {
+      char why[96];
+      std::snprintf(why, sizeof why, "outside the %.0f-sigma gate (test ratio %.2f)",
+                    config_.gate_sigma[static_cast<std::size_t>(type)], r.test_ratio);
+      reason = why;
+    } else if (!applied->outcome[0].accepted || !applied->outcome[1].accepted) {
+      reason = applied->outcome[0].accepted ? "east component outside the gate" : "north component outside the gate";
+    }
+  }
+  r.reason = std::move(reason);
+  last_fix_ = std::move(r);
 }
 
 void Navigator::feed_back() {

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "filter/atmosphere.hpp"
+#include "filter/calibration.hpp"
 #include "filter/dead_reckoning.hpp"
 #include "filter/ekf.hpp"
 #include "filter/geomag.hpp"
@@ -103,6 +104,27 @@ struct NavigatorConfig {
 
   // χ² gate per measurement type, in sigmas (≤ 0: no gate).
   std::array<double, kFusionTypes> gate_sigma{5, 5, 5, 5, 5, 5, 5};
+
+  // Calibrations (filter/calibration.hpp), applied to the raw inputs. The flux valve's deviation
+  // curve corrects every magnetic heading (none: taken as it comes); the gyro misalignment
+  // μ = true − gyro heading (rad, +cw) is added to every gyro heading. The odometer's calibrated
+  // scale is dr.metres_per_pulse.
+  std::optional<calibration::MagneticDeviation> magnetic_deviation;
+  double gyro_misalignment_rad = 0;
+};
+
+// What the filter made of one position fix (GNSS or Transit-type), for the record of fixes.
+struct FixReport {
+  long sequence = 0;                // 1, 2, …: one per fix taken (the latest report's number)
+  Fusion type = Fusion::gnss_position;  // gnss_position or transit
+  double t_s = 0;                   // the fix's time (a Transit fix's closest approach)
+  double lat_rad = 0, lon_rad = 0;  // as received
+  double sigma_m = 0;               // the horizontal 1σ the filter assumed (RMS of north and east), m
+  // Fix − the filter's prediction (z − H·x̂), m, +north/+east; NaN when not compared.
+  double innovation_north_m = 0, innovation_east_m = 0;
+  double test_ratio = 0;  // the larger of the two: ≤ 1 passed the gate
+  bool accepted = false;
+  std::string reason;     // why it was not used; empty when accepted
 };
 
 struct FusionStatus {
@@ -209,11 +231,19 @@ class Navigator {
   Aiding aiding() const;
 
   const NavigatorStatus& status() const { return status_; }
+  // The latest position fix's outcome (none before the first).
+  const std::optional<FixReport>& last_fix() const { return last_fix_; }
   const ErrorStateEkf& ekf() const { return ekf_; }
   const DeadReckoner& dead_reckoner() const { return dr_; }
 
  private:
-  void apply(Fusion type, std::initializer_list<ScalarMeasurement> set);
+  struct Applied {
+    std::array<UpdateOutcome, 2> outcome{};  // the first two of the set
+    bool any = false;                        // at least one accepted
+  };
+  Applied apply(Fusion type, std::initializer_list<ScalarMeasurement> set);
+  void report_fix(Fusion type, double t_s, double lat_rad, double lon_rad, double sigma_m,
+                  const Applied* applied, std::string reason);
   void feed_back();
   void dg_reset();
   void update_mode();
@@ -276,6 +306,7 @@ class Navigator {
     double t_s, heading_rad;
   };
   std::vector<HeadingSample> settle_window_;
+  std::optional<FixReport> last_fix_;
 };
 
 }  // namespace plans::nav

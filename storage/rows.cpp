@@ -109,13 +109,7 @@ std::optional<EventKind> parse_event_kind(std::string_view text) {
 }
 
 std::string_view gyro_mode_name(nav::GyroMode mode) {
-  switch (mode) {
-    case nav::GyroMode::off: return "off";
-    case nav::GyroMode::settling: return "settling";
-    case nav::GyroMode::gyrocompass: return "gyrocompass";
-    case nav::GyroMode::directional: return "directional";
-  }
-  return "?";
+  return nav::name(mode);
 }
 
 std::optional<nav::GyroMode> parse_gyro_mode(std::string_view text) {

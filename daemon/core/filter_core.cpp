@@ -5,6 +5,8 @@
 #include <ctime>
 #include <type_traits>
 
+#include "filter/overloaded.hpp"
+
 namespace plans::daemon {
 
 namespace {
@@ -13,13 +15,6 @@ using geodesy::deg;
 constexpr double kRateWindow_s = 10.0;
 constexpr double kAttitudeMaxAge_s = 1.0;
 constexpr double kSilentAdvance_s = 0.5;  // no odometer for this long: advance on the other inputs  // older attitude is not used to level MAG3 or for pitch
-
-template <class... F>
-struct Overloaded : F... {
-  using F::operator()...;
-};
-template <class... F>
-Overloaded(F...) -> Overloaded<F...>;
 
 double decimal_year(bus::UtcTime t) {
   const auto days = std::chrono::floor<std::chrono::days>(t);
@@ -40,7 +35,35 @@ double levelled_heading(const bus::MagneticFieldSample& b, const bus::AttitudeSa
   return h < 0 ? h + 2 * geodesy::pi : h;
 }
 
+// The sensor's own fault flag, for the sensors that send one.
+std::optional<bool> fault_flag(const bus::Payload& p) {
+  return std::visit(Overloaded{
+                        [](const bus::OdometerSample& o) -> std::optional<bool> { return o.reading.fault; },
+                        [](const bus::GyroSample& g) -> std::optional<bool> { return g.fault; },
+                        [](const bus::MagneticHeadingSample& h) -> std::optional<bool> { return h.fault; },
+                        [](const bus::MagneticFieldSample& b) -> std::optional<bool> { return b.fault; },
+                        [](const bus::AttitudeSample& a) -> std::optional<bool> { return a.fault; },
+                        [](const bus::BaroSample& b) -> std::optional<bool> { return b.fault; },
+                        [](const auto&) -> std::optional<bool> { return std::nullopt; },
+                    },
+                    p);
+}
+
 }  // namespace
+
+std::string_view name(CoreEventKind kind) {
+  switch (kind) {
+    case CoreEventKind::mode_change:
+      return "mode_change";
+    case CoreEventKind::dg_reset:
+      return "dg_reset";
+    case CoreEventKind::sensor_fault:
+      return "sensor_fault";
+    case CoreEventKind::sensor_recovery:
+      return "sensor_recovery";
+  }
+  return "unknown";
+}
 
 FilterCore::FilterCore(CoreConfig config, const geomag::MagneticModel* model, const terrain::ElevationMap* map,
                        SnapshotSink on_snapshot, TrackSink on_track)
@@ -96,6 +119,7 @@ void FilterCore::take(const bus::Measurement& m) {
   } else {
     ++health_[static_cast<std::size_t>(std::get<bus::Rejected>(m.payload).sensor)].errors;
   }
+  if (const auto fault = fault_flag(m.payload)) flagged(bus::sensor_of(m.payload), *fault, m.time);
   const double t_s = bus::seconds(m.time);
   if (!nav_ && config_.resume) {
     // The stored state, as if taken gap_s before this first measurement.
@@ -110,6 +134,7 @@ void FilterCore::take(const bus::Measurement& m) {
     nav_->on_time(t_s);
     last_advance_s_ = t_s;
   }
+  watch(m.time);
   emit(m.time);
 }
 
@@ -121,7 +146,57 @@ void FilterCore::advance(bus::BusTime t) {
     nav_->on_time(bus::seconds(t));
     last_advance_s_ = bus::seconds(t);
   }
+  watch(t);
   emit(t);
+}
+
+void FilterCore::event(bus::BusTime t, CoreEventKind kind, std::string detail) {
+  if (on_event_) on_event_(CoreEvent{t, utc_at(t), kind, std::move(detail)});
+}
+
+void FilterCore::flagged(bus::SensorId s, bool fault, bus::BusTime t) {
+  bool& was = flagged_[static_cast<std::size_t>(s)];
+  if (fault == was) return;
+  was = fault;
+  event(t, fault ? CoreEventKind::sensor_fault : CoreEventKind::sensor_recovery,
+        std::string(bus::name(s)) + (fault ? " reports a fault" : " fault cleared"));
+}
+
+void FilterCore::watch(bus::BusTime t) {
+  if (!nav_) return;
+  if (const auto& fix = nav_->last_fix(); fix && fix->sequence > fixes_reported_) {
+    fixes_reported_ = fix->sequence;
+    if (on_fix_) on_fix_(*fix, utc_at(bus::bus_time(fix->t_s)));
+  }
+  const auto& s = nav_->status();
+  if (mode_ && *mode_ != s.mode) {
+    std::string why = s.dg_fallback ? " (above the gyrocompass latitude limit)" : "";
+    event(t, CoreEventKind::mode_change,
+          "gyro mode " + std::string(nav::name(*mode_)) + " -> " + std::string(nav::name(s.mode)) + why);
+  }
+  mode_ = s.mode;
+  if (s.dg_resets > dg_resets_) {
+    char detail[96];
+    std::snprintf(detail, sizeof detail, "DG reset %ld: heading adjustment now %.3f deg", s.dg_resets,
+                  nav_->state().heading_adjustment_rad / deg);
+    event(t, CoreEventKind::dg_reset, detail);
+  }
+  dg_resets_ = s.dg_resets;
+  for (int i = 0; i < nav::kSensors; ++i) {
+    const auto& sensor = s.sensors[static_cast<std::size_t>(i)];
+    const bool silent = sensor.stale && sensor.last_s.has_value();  // never heard is not a fault
+    bool& was = silent_[static_cast<std::size_t>(i)];
+    if (silent == was) continue;
+    was = silent;
+    char detail[96];
+    const auto which = std::string(nav::name(static_cast<nav::Sensor>(i)));
+    if (silent) {
+      std::snprintf(detail, sizeof detail, "%s silent for %.1f s", which.c_str(), bus::seconds(t) - *sensor.last_s);
+    } else {
+      std::snprintf(detail, sizeof detail, "%s heard again", which.c_str());
+    }
+    event(t, silent ? CoreEventKind::sensor_fault : CoreEventKind::sensor_recovery, detail);
+  }
 }
 
 void FilterCore::dispatch(double t_s, const bus::Payload& p) {

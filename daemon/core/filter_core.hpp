@@ -8,6 +8,8 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <string>
+#include <string_view>
 
 #include "bus/measurement.hpp"
 #include "bus/snapshot.hpp"
@@ -45,11 +47,29 @@ struct TrackPoint {
   bus::Health health = bus::Health::fault;
 };
 
+// Something the filter did or saw that the record of events keeps (storage's event rows).
+enum class CoreEventKind {
+  mode_change,      // the filter's gyro mode changed (detail: from, to, why)
+  dg_reset,         // a directional-gyro reset folded x̂5 into the heading adjustment
+  sensor_fault,     // a sensor flagged a fault, or fell silent after being heard
+  sensor_recovery,  // … and is good again
+};
+std::string_view name(CoreEventKind kind);
+struct CoreEvent {
+  bus::BusTime bus_time;
+  std::optional<bus::UtcTime> time;
+  CoreEventKind kind = CoreEventKind::mode_change;
+  std::string detail;  // for a person: which sensor, which modes, why
+};
+
 class FilterCore {
  public:
   using SnapshotSink = std::function<void(std::shared_ptr<const bus::Snapshot>)>;
   using TrackSink = std::function<void(const TrackPoint&)>;
   using StateSink = std::function<void(const nav::NavigatorState&, std::optional<bus::UtcTime>)>;
+  // Every position fix taken once the filter runs, with its UTC (none until the receiver gave UTC).
+  using FixSink = std::function<void(const nav::FixReport&, std::optional<bus::UtcTime>)>;
+  using EventSink = std::function<void(const CoreEvent&)>;
 
   // model and map may be null; if given they must outlive the core.
   FilterCore(CoreConfig config, const geomag::MagneticModel* model, const terrain::ElevationMap* map,
@@ -64,6 +84,8 @@ class FilterCore {
   void set_bus_stats(const bus::BusStats& s) { bus_stats_ = s; }
   // The full navigator state every state_interval_s (storage's snapshots).
   void set_state_sink(StateSink sink) { on_state_ = std::move(sink); }
+  void set_fix_sink(FixSink sink) { on_fix_ = std::move(sink); }
+  void set_event_sink(EventSink sink) { on_event_ = std::move(sink); }
   // The state now, to the sink (at shutdown).
   void emit_state();
   // Health from outside the filter (storage): worst level and its problem lines.
@@ -92,6 +114,9 @@ class FilterCore {
   void on_utc(bus::BusTime t, bus::UtcTime utc);
   void emit(bus::BusTime t);
   bus::Health assess(std::vector<std::string>& problems) const;
+  void watch(bus::BusTime t);  // fixes and events since the last call, to their sinks
+  void event(bus::BusTime t, CoreEventKind kind, std::string detail);
+  void flagged(bus::SensorId s, bool fault, bus::BusTime t);
 
   CoreConfig config_;
   const geomag::MagneticModel* model_;
@@ -99,6 +124,15 @@ class FilterCore {
   SnapshotSink on_snapshot_;
   TrackSink on_track_;
   StateSink on_state_;
+  FixSink on_fix_;
+  EventSink on_event_;
+  // What watch() saw last: the fix reported, the mode, DG resets, each watched sensor's silence, and
+  // each sensor's own fault flag.
+  long fixes_reported_ = 0;
+  std::optional<nav::GyroMode> mode_;
+  long dg_resets_ = 0;
+  std::array<bool, nav::kSensors> silent_{};
+  std::array<bool, bus::kSensorIds> flagged_{};
   bus::Health external_health_ = bus::Health::ok;
   std::vector<std::string> external_problems_;
   std::string storage_ = "off";

@@ -29,6 +29,9 @@ class FilterThread {
 
   // Before start(): where the full state goes (every state_interval_s and at stop).
   void set_state_sink(FilterCore::StateSink sink) { core_.set_state_sink(std::move(sink)); }
+  // Before start(): where every fix's outcome and the filter's events go (on the filter thread).
+  void set_fix_sink(FilterCore::FixSink sink) { core_.set_fix_sink(std::move(sink)); }
+  void set_event_sink(FilterCore::EventSink sink) { core_.set_event_sink(std::move(sink)); }
   // Any thread: health from outside the filter (storage), taken by the filter at its next round.
   void set_external(bus::Health health, std::vector<std::string> problems, std::string storage);
   // Producers push here (any thread). Never blocks; a full queue counts the drop.

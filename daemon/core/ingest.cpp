@@ -5,19 +5,13 @@
 #include <type_traits>
 
 #include "bridges/nmea/parser.hpp"
+#include "filter/overloaded.hpp"
 
 namespace plans::daemon {
 
 namespace {
 
 using geodesy::deg;
-
-template <class... F>
-struct Overloaded : F... {
-  using F::operator()...;
-};
-template <class... F>
-Overloaded(F...) -> Overloaded<F...>;
 
 bus::SensorId sensor(can::MessageKind k) {
   switch (k) {

@@ -110,6 +110,8 @@ ReplayResult replay(const ReplayOptions& o) {
   }
   FilterCore core(o.core, o.model, o.map, o.on_snapshot, o.on_track);
   if (o.on_state) core.set_state_sink(o.on_state);
+  if (o.on_fix) core.set_fix_sink(o.on_fix);
+  if (o.on_event) core.set_event_sink(o.on_event);
   CanIngest can_in(o.layout);
   NmeaIngest nmea_in;
   bus::Reorderer reorder(o.reorder_window);

@@ -26,6 +26,8 @@ struct ReplayOptions {
   FilterCore::TrackSink on_track;
   FilterCore::SnapshotSink on_snapshot;
   FilterCore::StateSink on_state;  // the full state every core.state_interval_s and at the end
+  FilterCore::FixSink on_fix;      // every fix's outcome
+  FilterCore::EventSink on_event;  // mode changes, DG resets, sensor faults and recoveries
 };
 
 struct ReplayResult {

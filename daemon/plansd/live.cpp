@@ -84,6 +84,12 @@ int run_live(const config::DaemonConfig& c, daemon::Logger& log) {
   filter.set_state_sink([&storage](const nav::NavigatorState& s, std::optional<bus::UtcTime> utc) {
     storage.state(s, utc);
   });
+  {
+    auto journal = plansd::journal(&storage, log);
+    filter.set_fix_sink(std::move(journal.on_fix));
+    filter.set_event_sink(std::move(journal.on_event));
+  }
+  storage.restart(std::string("plansd ") + PLANS_VERSION + " started");
   filter.start();
 
   std::unique_ptr<socketcan::CanReceiver> can;
@@ -163,13 +169,15 @@ int run_live(const config::DaemonConfig& c, daemon::Logger& log) {
   auto tick = std::chrono::milliseconds(1000);
   if (watchdog) tick = std::min(tick, std::chrono::duration_cast<std::chrono::milliseconds>(*watchdog / 3));
   int exit_status = 0;
+  std::string stop_reason = "stopping";
   auto last_status = std::chrono::steady_clock::now() - std::chrono::hours(1);
   for (;;) {
     const timespec timeout{static_cast<time_t>(tick.count() / 1000), static_cast<long>(tick.count() % 1000) * 1000000L};
     siginfo_t info{};
     const int sig = sigtimedwait(&signals, &info, &timeout);
     if (sig == SIGTERM || sig == SIGINT) {
-      log.notice(std::string("stopping on ") + (sig == SIGTERM ? "SIGTERM" : "SIGINT"));
+      stop_reason = std::string("stopping on ") + (sig == SIGTERM ? "SIGTERM" : "SIGINT");
+      log.notice(stop_reason);
       break;
     }
     if (sig == SIGHUP) {
@@ -201,6 +209,7 @@ int run_live(const config::DaemonConfig& c, daemon::Logger& log) {
     }
   }
   notifier.stopping();
+  storage.restart(stop_reason);
   if (server) server->stop();
   if (can) can->stop();
   if (receiver) receiver->stop();

@@ -129,6 +129,9 @@ int replay(const Options& o, const plans::config::DaemonConfig& c, plans::daemon
   if (storage) {
     ro.on_state = [&storage](const nav::NavigatorState& s, std::optional<bus::UtcTime> utc) { storage->state(s, utc); };
   }
+  auto journal = plansd::journal(storage.get(), log);
+  ro.on_fix = std::move(journal.on_fix);
+  ro.on_event = std::move(journal.on_event);
   const auto r = daemon::replay(ro);
   if (storage && !storage->flush()) log.warning("storage: not everything could be written");
   if (csv) csv->flush();

@@ -2,7 +2,9 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "storage/resume.hpp"
 #include "storage/schema.hpp"
@@ -25,6 +27,49 @@ std::string config_fingerprint(const config::DaemonConfig& c) {
   return storage::config_fingerprint(config::to_toml(f));
 }
 
+std::vector<AppliedCalibration> apply_calibrations(const storage::Reader& reader,
+                                                   const std::optional<storage::SnapshotRow>& snapshot,
+                                                   daemon::CoreConfig& core) {
+  std::vector<AppliedCalibration> applied;
+  for (auto kind : {storage::CalibrationKind::magnetic, storage::CalibrationKind::odometer_scale,
+                    storage::CalibrationKind::gyro_misalignment}) {
+    auto row = reader.latest_calibration(kind);
+    if (!row) continue;
+    storage::check(*row);
+    const auto& v = row->values;
+    char what[200];
+    switch (kind) {
+      case storage::CalibrationKind::magnetic:
+        core.filter.magnetic_deviation = calibration::MagneticDeviation{v[0], v[1], v[2], v[3], v[4], v[5]};
+        std::snprintf(what, sizeof what,
+                      "flux-valve deviation c0 %.2f, a1 %.2f, b1 %.2f, a2 %.2f, b2 %.2f deg (site declination %.2f deg)",
+                      v[0] / geodesy::deg, v[1] / geodesy::deg, v[2] / geodesy::deg, v[3] / geodesy::deg,
+                      v[4] / geodesy::deg, v[5] / geodesy::deg);
+        break;
+      case storage::CalibrationKind::odometer_scale: {
+        core.filter.dr.metres_per_pulse = v[0];
+        // The resumed state carries the scale it had refined from the old calibration; a newer
+        // calibration than the ones that state ran with replaces it.
+        bool newer = false;
+        if (core.resume && snapshot) {
+          newer = std::none_of(snapshot->calibration.begin(), snapshot->calibration.end(),
+                               [&](const storage::CalibrationRow& c) { return c == *row; });
+          if (newer) core.resume->state.metres_per_pulse = v[0];
+        }
+        std::snprintf(what, sizeof what, "odometer scale %.6f m/pulse%s", v[0],
+                      newer ? " (newer than the resumed state's: replaces its scale)" : "");
+        break;
+      }
+      case storage::CalibrationKind::gyro_misalignment:
+        core.filter.gyro_misalignment_rad = v[0];
+        std::snprintf(what, sizeof what, "gyro misalignment %.3f deg", v[0] / geodesy::deg);
+        break;
+    }
+    applied.push_back({*row, std::string(what) + ", " + row->method + ", obtained " + storage::iso8601(row->obtained)});
+  }
+  return applied;
+}
+
 Persistence::Persistence(const config::DaemonConfig& c, daemon::CoreConfig& core, daemon::Logger& log)
     : path_(c.storage.database), vehicle_(vehicle_id()), fingerprint_(config_fingerprint(c)) {
   std::error_code ec;
@@ -40,7 +85,8 @@ Persistence::Persistence(const config::DaemonConfig& c, daemon::CoreConfig& core
   }
   const storage::Reader reader(path_);
   const auto now = std::chrono::floor<std::chrono::microseconds>(std::chrono::system_clock::now());
-  const auto decision = storage::decide(reader.latest_snapshot(), now,
+  const auto snapshot = reader.latest_snapshot();
+  const auto decision = storage::decide(snapshot, now,
                                         std::chrono::microseconds(std::llround(c.storage.resume_max_age_s * 1e6)),
                                         vehicle_, fingerprint_);
   if (decision.resume && decision.state) {
@@ -48,6 +94,11 @@ Persistence::Persistence(const config::DaemonConfig& c, daemon::CoreConfig& core
   }
   core.start_note = decision.message;
   log.notice(decision.message);
+  const auto calibrations = apply_calibrations(reader, decision.resume ? snapshot : std::nullopt, core);
+  for (const auto& applied : calibrations) {
+    log.notice("calibration applied: " + applied.description);
+    in_use_.push_back(applied.row);
+  }
 
   storage::WriterOptions w;
   w.database = path_;
@@ -60,6 +111,41 @@ Persistence::Persistence(const config::DaemonConfig& c, daemon::CoreConfig& core
   writer_ = std::make_unique<storage::Writer>(w);
   writer_->push(storage::EventRow{now, decision.resume ? storage::EventKind::resume : storage::EventKind::cold_start,
                                   decision.message});
+  for (const auto& applied : calibrations) {
+    writer_->push(storage::EventRow{now, storage::EventKind::calibration, "applied: " + applied.description});
+  }
+}
+
+void Persistence::fix(const nav::FixReport& f, std::optional<bus::UtcTime> utc) {
+  if (!utc) return;  // the fixes are keyed by UTC
+  storage::FixRow r;
+  r.time = *utc;
+  r.source = f.type == nav::Fusion::transit ? storage::FixSource::transit : storage::FixSource::gnss;
+  r.lat_deg = f.lat_rad / geodesy::deg, r.lon_deg = f.lon_rad / geodesy::deg;
+  r.sigma_m = f.sigma_m;
+  r.innovation_north_m = f.innovation_north_m, r.innovation_east_m = f.innovation_east_m;
+  r.test_ratio = f.test_ratio;
+  r.accepted = f.accepted;
+  r.reason = f.reason;
+  writer_->push(std::move(r));
+}
+
+void Persistence::event(const daemon::CoreEvent& e) {
+  storage::EventKind kind = storage::EventKind::mode_change;
+  switch (e.kind) {
+    case daemon::CoreEventKind::mode_change: kind = storage::EventKind::mode_change; break;
+    case daemon::CoreEventKind::dg_reset: kind = storage::EventKind::dg_reset; break;
+    case daemon::CoreEventKind::sensor_fault: kind = storage::EventKind::sensor_fault; break;
+    case daemon::CoreEventKind::sensor_recovery: kind = storage::EventKind::sensor_recovery; break;
+  }
+  // Before the receiver gives UTC the event is stamped with the system's clock.
+  const auto when = e.time ? *e.time : std::chrono::floor<std::chrono::microseconds>(std::chrono::system_clock::now());
+  writer_->push(storage::EventRow{when, kind, e.detail});
+}
+
+void Persistence::restart(const std::string& detail) {
+  writer_->push(storage::EventRow{std::chrono::floor<std::chrono::microseconds>(std::chrono::system_clock::now()),
+                                  storage::EventKind::restart, detail});
 }
 
 Persistence::~Persistence() = default;
@@ -85,7 +171,21 @@ void Persistence::state(const nav::NavigatorState& s, std::optional<bus::UtcTime
   r.vehicle_id = vehicle_;
   r.config_fingerprint = fingerprint_;
   r.state = s;
+  r.calibration = in_use_;
   writer_->push(std::move(r));
+}
+
+Journal journal(Persistence* storage, daemon::Logger& log) {
+  Journal j;
+  if (storage) {
+    j.on_fix = [storage](const nav::FixReport& f, std::optional<bus::UtcTime> utc) { storage->fix(f, utc); };
+  }
+  j.on_event = [storage, &log](const daemon::CoreEvent& e) {
+    const std::string line = std::string(daemon::name(e.kind)) + ": " + e.detail;
+    e.kind == daemon::CoreEventKind::sensor_fault ? log.warning(line) : log.notice(line);
+    if (storage) storage->event(e);
+  };
+  return j;
 }
 
 std::tuple<bus::Health, std::vector<std::string>, std::string> Persistence::health() const {

@@ -24,6 +24,12 @@ class Persistence : public api::TrackSource {
 
   void track(const daemon::TrackPoint& p);
   void state(const nav::NavigatorState& s, std::optional<bus::UtcTime> utc);
+  void fix(const nav::FixReport& f, std::optional<bus::UtcTime> utc);
+  void event(const daemon::CoreEvent& e);
+  // The daemon starting or stopping (a restart event), with why.
+  void restart(const std::string& detail);
+  // The calibrations the filter was given at start (the latest of each kind in the database).
+  const std::vector<storage::CalibrationRow>& calibrations() const { return in_use_; }
   // For the filter's health: the writer's state as (health, problems, "ok" or the fault).
   std::tuple<bus::Health, std::vector<std::string>, std::string> health() const;
   bool flush();
@@ -33,8 +39,28 @@ class Persistence : public api::TrackSource {
  private:
   std::filesystem::path path_;
   std::string vehicle_, fingerprint_;
+  std::vector<storage::CalibrationRow> in_use_;
   std::unique_ptr<storage::Writer> writer_;
 };
+
+// Puts the latest calibration of each kind into the filter's configuration (and, when one is newer
+// than the resumed state's, the odometer scale into that state); returns what was applied, each
+// with a line for the log. `snapshot` is the state being resumed (its calibrations in use), if any.
+struct AppliedCalibration {
+  storage::CalibrationRow row;
+  std::string description;
+};
+std::vector<AppliedCalibration> apply_calibrations(const storage::Reader& reader,
+                                                   const std::optional<storage::SnapshotRow>& snapshot,
+                                                   daemon::CoreConfig& core);
+
+// What plansd does with the filter's fixes and events, live and in a replay: they go to storage (if
+// any) and the events to the log too (a sensor fault as a warning, the rest as notices).
+struct Journal {
+  daemon::FilterCore::FixSink on_fix;
+  daemon::FilterCore::EventSink on_event;
+};
+Journal journal(Persistence* storage, daemon::Logger& log);
 
 // Which vehicle and which configuration a snapshot belongs to.
 std::string vehicle_id();

@@ -168,3 +168,84 @@ TEST(FilterCore, AdvancingBetweenOdometerReadingsLeavesTheSpeedAlone) {
 
 }  // namespace
 }  // namespace plans::daemon
+
+namespace plans::daemon {
+namespace {
+
+struct Recorded {
+  std::vector<CoreEvent> events;
+  std::vector<std::pair<nav::FixReport, std::optional<bus::UtcTime>>> fixes;
+  explicit Recorded(FilterCore& core) {
+    core.set_event_sink([this](const CoreEvent& e) { events.push_back(e); });
+    core.set_fix_sink([this](const nav::FixReport& f, std::optional<bus::UtcTime> utc) { fixes.emplace_back(f, utc); });
+  }
+  std::vector<std::string> of(CoreEventKind kind) const {
+    std::vector<std::string> out;
+    for (const auto& e : events) {
+      if (e.kind == kind) out.push_back(e.detail);
+    }
+    return out;
+  }
+};
+
+TEST(FilterCoreEvents, ASensorFallingSilentOrFlaggingAFaultIsAnEventAndSoIsItsRecovery) {
+  Drive d;
+  Recorded r(d.core);
+  d.run(10);
+  EXPECT_TRUE(r.events.empty());  // sensors never heard (baro, GNSS) are not faults
+  for (int i = 0; i < 3; ++i) {   // only baro for 3 s: odometer and gyro fall silent
+    d.t += 1.0;
+    d.take(bus::BaroSample{100000.0, 0.0, false});
+  }
+  const auto faults = r.of(CoreEventKind::sensor_fault);
+  ASSERT_EQ(faults.size(), 2u);
+  EXPECT_EQ(faults[0].substr(0, 15), "odometer silent");
+  EXPECT_EQ(faults[1].substr(0, 11), "gyro silent");
+  d.run(1);
+  EXPECT_EQ(r.of(CoreEventKind::sensor_recovery), (std::vector<std::string>{"gyro heard again", "odometer heard again"}));
+  // The baro's own fault flag: one event when it is raised, one when it clears, none in between.
+  d.take(bus::BaroSample{100000.0, 0.0, true});
+  d.take(bus::BaroSample{100000.0, 0.0, true});
+  d.take(bus::BaroSample{100000.0, 0.0, false});
+  EXPECT_EQ(r.of(CoreEventKind::sensor_fault).back(), "baro reports a fault");
+  EXPECT_EQ(r.of(CoreEventKind::sensor_fault).size(), 3u);
+  EXPECT_EQ(r.of(CoreEventKind::sensor_recovery).back(), "baro fault cleared");
+  EXPECT_FALSE(r.events.back().time);  // no UTC from the receiver yet
+}
+
+TEST(FilterCoreEvents, ModeChangesAndDirectionalGyroResetsAreEvents) {
+  CoreConfig c = Drive::with_start();
+  c.start = geodesy::Position{79.99 * deg, 20 * deg, 0};  // 10 m/s north: past 80°N in about 2 min
+  c.filter.dg_reset_interval_s = 60.0;
+  Drive d(c);
+  Recorded r(d.core);
+  d.run(300);
+  const auto modes = r.of(CoreEventKind::mode_change);
+  ASSERT_EQ(modes.size(), 1u);
+  EXPECT_NE(modes[0].find("gyrocompass -> directional"), std::string::npos) << modes[0];
+  EXPECT_NE(modes[0].find("latitude"), std::string::npos) << modes[0];
+  const auto resets = r.of(CoreEventKind::dg_reset);
+  EXPECT_GE(resets.size(), 2u);
+  EXPECT_EQ(resets.at(0).substr(0, 10), "DG reset 1");
+}
+
+TEST(FilterCoreEvents, EveryFixTakenGoesToTheFixSinkWithItsUtc) {
+  Drive d;
+  Recorded r(d.core);
+  d.run(10);
+  const bus::UtcTime utc0{std::chrono::seconds(489110400)};
+  d.take(bus::UtcTick{utc0});
+  const auto s = d.core.snapshot()->solution;
+  d.take(bus::GnssPosition{s.position.lat_rad, s.position.lon_rad, std::nullopt, 1.0, 1.0, std::nullopt});
+  d.run(1);
+  d.take(bus::GnssPosition{s.position.lat_rad + 0.01, s.position.lon_rad + 0.01, std::nullopt, 1.0, 1.0, std::nullopt});
+  ASSERT_EQ(r.fixes.size(), 2u);
+  EXPECT_TRUE(r.fixes[0].first.accepted);
+  EXPECT_EQ(r.fixes[0].second, utc0);
+  EXPECT_FALSE(r.fixes[1].first.accepted);  // 64 km north, 27 km east: gated out
+  EXPECT_FALSE(r.fixes[1].first.reason.empty());
+  EXPECT_EQ(*r.fixes[1].second - utc0, std::chrono::seconds(1));
+}
+
+}  // namespace
+}  // namespace plans::daemon
