@@ -22,11 +22,20 @@ std::string_view name(Level l) {
 
 void Logger::log(Level l, std::string_view message) {
   if (!enabled(l)) return;
-  std::string line = "<" + std::to_string(static_cast<int>(l)) + ">";
-  line += message;
-  line += '\n';
+  // Every line of a multi-line message carries the prefix, so journald gives each its level.
+  const std::string prefix = "<" + std::to_string(static_cast<int>(l)) + ">";
+  while (!message.empty() && message.back() == '\n') message.remove_suffix(1);
+  std::string text;
+  for (std::size_t start = 0;;) {
+    const std::size_t end = message.find('\n', start);
+    text += prefix;
+    text += message.substr(start, end == std::string_view::npos ? std::string_view::npos : end - start);
+    text += '\n';
+    if (end == std::string_view::npos) break;
+    start = end + 1;
+  }
   std::lock_guard lock(mutex_);
-  *out_ << line << std::flush;
+  *out_ << text << std::flush;
 }
 
 }  // namespace plans::daemon

@@ -2,6 +2,7 @@
 // levels (sd-daemon(3)). Thread-safe; no global instance — whoever logs is handed the Logger.
 #pragma once
 
+#include <atomic>
 #include <mutex>
 #include <optional>
 #include <ostream>
@@ -18,8 +19,10 @@ std::string_view name(Level level);
 class Logger {
  public:
   explicit Logger(std::ostream& out, Level threshold = Level::info) : out_(&out), threshold_(threshold) {}
-  void set_threshold(Level l) { threshold_ = l; }
-  bool enabled(Level l) const { return static_cast<int>(l) <= static_cast<int>(threshold_); }
+  // Any thread (SIGHUP changes it while the bridges log).
+  void set_threshold(Level l) { threshold_.store(l, std::memory_order_relaxed); }
+  Level threshold() const { return threshold_.load(std::memory_order_relaxed); }
+  bool enabled(Level l) const { return static_cast<int>(l) <= static_cast<int>(threshold()); }
   void log(Level l, std::string_view message);
   void err(std::string_view m) { log(Level::err, m); }
   void warning(std::string_view m) { log(Level::warning, m); }
@@ -30,7 +33,7 @@ class Logger {
  private:
   std::mutex mutex_;
   std::ostream* out_;
-  Level threshold_;
+  std::atomic<Level> threshold_;
 };
 
 }  // namespace plans::daemon

@@ -49,4 +49,23 @@ void SessionRecorder::reopen() {
   open();
 }
 
+void SessionRecorder::move_to(std::filesystem::path dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw std::runtime_error("record: cannot create " + dir.string() + ": " + ec.message());
+  std::ofstream can_file(dir / "can.log", std::ios::app), nmea_file(dir / "nmea.log", std::ios::app);
+  for (auto [file, name] : {std::pair{&can_file, "can.log"}, std::pair{&nmea_file, "nmea.log"}}) {
+    if (!*file) throw std::runtime_error("record: cannot open " + (dir / name).string() + ": " + std::strerror(errno));
+  }
+  std::lock_guard lock(mutex_);
+  can_ = std::move(can_file);
+  nmea_ = std::move(nmea_file);
+  dir_ = std::move(dir);
+}
+
+std::filesystem::path SessionRecorder::dir() const {
+  std::lock_guard lock(mutex_);
+  return dir_;
+}
+
 }  // namespace plans::daemon

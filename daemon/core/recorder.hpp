@@ -23,13 +23,16 @@ class SessionRecorder {
   void can(std::chrono::microseconds utc_since_epoch, const can::RawFrame& frame);
   void nmea(std::chrono::microseconds utc_since_epoch, std::string_view sentence);
   void reopen();
-  const std::filesystem::path& dir() const { return dir_; }
+  // Records into another directory from now on (SIGHUP with a changed [record] dir). If it cannot be
+  // opened, throws std::runtime_error naming the path and keeps recording where it did.
+  void move_to(std::filesystem::path dir);
+  std::filesystem::path dir() const;
 
  private:
   void open();
   std::filesystem::path dir_;
   std::string interface_;
-  std::mutex mutex_;
+  mutable std::mutex mutex_;
   std::ofstream can_, nmea_;
 };
 

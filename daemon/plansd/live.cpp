@@ -55,7 +55,43 @@ std::optional<std::string> aiding_sentence(const bus::Snapshot& s) {
 
 }  // namespace
 
-int run_live(const config::DaemonConfig& c, daemon::Logger& log) {
+std::vector<std::string> apply_reload(const config::DaemonConfig& next, config::DaemonConfig& running,
+                                      daemon::SessionRecorder* recorder, daemon::Logger& log) {
+  if (next.log.level != running.log.level) {
+    log.set_threshold(log_threshold(next.log.level));
+    log.notice("SIGHUP: log level " + std::string(config::name(next.log.level)));
+    running.log = next.log;
+  }
+  if (next.receiver.aiding != running.receiver.aiding) {
+    running.receiver.aiding = next.receiver.aiding;
+    log.notice(std::string("SIGHUP: aiding to the receiver ") + (next.receiver.aiding ? "on" : "off"));
+  }
+  std::vector<std::string> restart;
+  if (recorder && !next.record.dir.empty() && next.record.dir != running.record.dir) {
+    recorder->move_to(next.record.dir);  // throws naming the path, and keeps the old one
+    running.record = next.record;
+    log.notice("SIGHUP: recording into " + next.record.dir.string());
+  } else if (recorder) {
+    recorder->reopen();
+    log.notice("SIGHUP: recording files reopened");
+  }
+  if ((recorder == nullptr) != next.record.dir.empty()) restart.push_back("[record] dir");
+  auto same_but = [](config::ReceiverConfig a, config::ReceiverConfig b) {
+    a.aiding = b.aiding;
+    return a == b;
+  };
+  if (!(next.can == running.can)) restart.push_back("[can]");
+  if (!same_but(next.receiver, running.receiver)) restart.push_back("[receiver]");
+  if (!(next.filter == running.filter)) restart.push_back("[filter]");
+  if (!(next.bus == running.bus)) restart.push_back("[bus]");
+  if (!(next.api == running.api)) restart.push_back("[api]");
+  if (!(next.storage == running.storage)) restart.push_back("[storage]");
+  for (auto& r : restart) r += " changed: needs a restart to take effect";
+  return restart;
+}
+
+int run_live(const config::DaemonConfig& c, daemon::Logger& log, const Reload& reload) {
+  config::DaemonConfig running = c;  // what SIGHUP has applied
   // Signals are taken synchronously by this thread; every other thread inherits them blocked.
   sigset_t signals;
   sigemptyset(&signals);
@@ -182,20 +218,16 @@ int run_live(const config::DaemonConfig& c, daemon::Logger& log) {
     }
     if (sig == SIGHUP) {
       notifier.reloading();
-      if (recorder) {
-        try {
-          recorder->reopen();
-          log.notice("SIGHUP: recording files reopened");
-        } catch (const std::exception& e) {
-          log.err(std::string("SIGHUP: ") + e.what());
-        }
-      } else {
-        log.notice("SIGHUP: nothing to reopen");
+      try {
+        const auto next = reload ? reload() : running;
+        for (const auto& line : apply_reload(next, running, recorder.get(), log)) log.warning("SIGHUP: " + line);
+      } catch (const std::exception& e) {
+        log.err(std::string("SIGHUP: keeping the running configuration: ") + e.what());
       }
       notifier.ready("reloaded");
     }
     const auto snap = publisher.latest();
-    if (receiver && c.receiver.aiding && snap) {
+    if (receiver && running.receiver.aiding && snap) {
       if (auto line = aiding_sentence(*snap)) receiver->write_line(*line);
     }
     {

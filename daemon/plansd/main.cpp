@@ -41,7 +41,9 @@ extended Kalman filter; the solution is served over HTTP/JSON (default 127.0.0.1
   --print-config      print the effective configuration as TOML and exit
   --help, --version
 
-Signals: SIGTERM/SIGINT stop gracefully; SIGHUP reopens the recording's files.
+Signals: SIGTERM/SIGINT stop gracefully; SIGHUP reads the configuration again and applies what can
+change while running ([log] level, [receiver] aiding, [record] dir; the recording's files are
+reopened, for logrotate); other changes are logged as needing a restart.
 Logs go to stderr with syslog priority prefixes (journald shows the levels).
 Exit status: 0 done, 1 failed (bad configuration, data or input), 2 bad usage.
 )";
@@ -190,10 +192,9 @@ int main(int argc, char** argv) {
       std::cout << config::to_toml(c);
       return 0;
     }
-    // config's levels run debug … err from 0; syslog's priorities run err = 3 … debug = 7.
-    log.set_threshold(static_cast<daemon::Level>(7 - static_cast<int>(c.log.level)));
+    log.set_threshold(plansd::log_threshold(c.log.level));
     if (o.replay) return replay(o, c, log);
-    return plansd::run_live(c, log);
+    return plansd::run_live(c, log, [&o] { return configuration(o); });
   } catch (const config::ConfigError& e) {
     std::cerr << e.what() << (std::string(e.what()).ends_with("\n") ? "" : "\n");
     return 1;

@@ -14,6 +14,17 @@ daemon::CoreConfig core_config(const config::DaemonConfig& c) {
   return core;
 }
 
+daemon::Level log_threshold(config::LogLevel level) {
+  switch (level) {
+    case config::LogLevel::debug: return daemon::Level::debug;
+    case config::LogLevel::info: return daemon::Level::info;
+    case config::LogLevel::notice: return daemon::Level::notice;
+    case config::LogLevel::warning: return daemon::Level::warning;
+    case config::LogLevel::err: return daemon::Level::err;
+  }
+  return daemon::Level::info;
+}
+
 std::unique_ptr<Data> load_data(const config::DaemonConfig& c) {
   return std::make_unique<Data>(Data{geodata::load_magnetic_model(c.filter.magnetic_model),
                                      geodata::load_default_elevation_map()});

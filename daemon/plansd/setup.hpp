@@ -6,12 +6,15 @@
 
 #include "daemon/config/config.hpp"
 #include "daemon/core/filter_core.hpp"
+#include "daemon/core/log.hpp"
 #include "filter/geomag.hpp"
 #include "filter/terrain.hpp"
 
 namespace plans::plansd {
 
 daemon::CoreConfig core_config(const config::DaemonConfig& c);
+// The logger's threshold for [log] level.
+daemon::Level log_threshold(config::LogLevel level);
 
 struct Data {
   geomag::MagneticModel model;

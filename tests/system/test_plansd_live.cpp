@@ -169,6 +169,21 @@ TEST(PlansdLive, ServesTheReceiversFixesSurvivesUnpluggingAndStopsGracefully) {
   // SIGHUP reopens the recording; SIGTERM stops with the final state.
   d.signal(SIGHUP);
   EXPECT_TRUE(d.wait_for("recording files reopened")) << d.log();
+  // SIGHUP reads the file again: what can change while running does, the rest is named.
+  std::string changed = read_text(dir / "plansd.toml") + "[log]\nlevel = \"debug\"\n";
+  changed.replace(changed.find("baud = 9600"), 11, "baud = 9600\naiding = false");
+  changed.replace(changed.find("magnetic_model = \"wmm2025\""), 26, "magnetic_model = \"igrf14\"");
+  write_file(dir / "plansd.toml", changed);
+  d.signal(SIGHUP);
+  EXPECT_TRUE(d.wait_for("<5>SIGHUP: log level debug")) << d.log();
+  EXPECT_TRUE(d.wait_for("<5>SIGHUP: aiding to the receiver off")) << d.log();
+  EXPECT_TRUE(d.wait_for("<4>SIGHUP: [filter] changed: needs a restart")) << d.log();
+  EXPECT_EQ(d.log().find("SIGHUP: [receiver]"), std::string::npos) << d.log();  // only the aiding changed there
+  // A broken file is refused whole, with what is wrong, and plansd goes on as it was.
+  write_file(dir / "plansd.toml", changed + "[api]\nlisten = 12\n");
+  d.signal(SIGHUP);
+  EXPECT_TRUE(d.wait_for("<3>SIGHUP: keeping the running configuration:")) << d.log();
+  EXPECT_TRUE(get_json(port, "/api/v1/health")) << d.log();
   EXPECT_EQ(d.stop(SIGTERM), 0) << d.log();
   EXPECT_NE(d.log().find("<5>stopping on SIGTERM"), std::string::npos) << d.log();
   EXPECT_NE(d.log().find("final state:"), std::string::npos);
