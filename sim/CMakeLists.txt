@@ -7,8 +7,9 @@ target_link_libraries(plans_sim PUBLIC plans_filter plans_geodata plans_can plan
 plans_warnings(plans_sim)
 
 file(GLOB PLANS_SIM_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
-add_executable(plans-sim ${PLANS_SIM_CLI_SOURCES} ${PROJECT_SOURCE_DIR}/tools/plansctl/args.cpp)
-target_link_libraries(plans-sim PRIVATE plans_sim nlohmann_json::nlohmann_json)
+add_executable(plans-sim ${PLANS_SIM_CLI_SOURCES})
+# plans_cli (tools/cli): option parsing and the command table, shared with plansctl.
+target_link_libraries(plans-sim PRIVATE plans_sim plans_cli nlohmann_json::nlohmann_json)
 plans_warnings(plans-sim)
 set_target_properties(plans-sim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 install(TARGETS plans-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -34,7 +34,7 @@ plans_add_tests(bus LIBS plans_bus)
 plans_add_tests(daemon LIBS plans_daemon)
 plans_add_tests(storage LIBS plans_storage)
 # Bridge and edge tests: one folder per library, present once the library is.
-foreach(sub io nmea can socketcan serial config api)
+foreach(sub io nmea can socketcan serial config api cli)
   if(TARGET plans_${sub})
     plans_add_tests(${sub} LIBS plans_${sub})
   endif()

@@ -52,6 +52,16 @@ bool same(const transit::TransitModel& a, const transit::TransitModel& b) {
          a.max_position_dop == b.max_position_dop;
 }
 
+// The calibrations are no configuration keys (plansd takes them from its database), but a
+// configuration carrying one is not the same as one without.
+bool same(const std::optional<calibration::MagneticDeviation>& a,
+          const std::optional<calibration::MagneticDeviation>& b) {
+  if (a.has_value() != b.has_value()) return false;
+  return !a || (a->c0_rad == b->c0_rad && a->a1_rad == b->a1_rad && a->b1_rad == b->b1_rad &&
+                a->a2_rad == b->a2_rad && a->b2_rad == b->b2_rad &&
+                a->site_declination_rad == b->site_declination_rad);
+}
+
 bool same(const nav::NavigatorConfig& a, const nav::NavigatorConfig& b) {
   return same(a.dr, b.dr) && same(a.process, b.process) && a.initial_mode == b.initial_mode &&
          a.dg_fallback_latitude_deg == b.dg_fallback_latitude_deg &&
@@ -81,7 +91,8 @@ bool same(const nav::NavigatorConfig& a, const nav::NavigatorConfig& b) {
          a.speed_window_s == b.speed_window_s &&
          a.transit_static_sigma_m == b.transit_static_sigma_m &&
          same(a.transit_model, b.transit_model) && a.transit_max_age_s == b.transit_max_age_s &&
-         a.gate_sigma == b.gate_sigma;
+         a.gate_sigma == b.gate_sigma && a.gyro_misalignment_rad == b.gyro_misalignment_rad &&
+         same(a.magnetic_deviation, b.magnetic_deviation);
 }
 
 }  // namespace plans::config::detail

@@ -3,6 +3,7 @@
 // Internal to daemon/config.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <type_traits>
 
@@ -24,6 +25,8 @@ bool same(const nav::ProcessModel& a, const nav::ProcessModel& b);
 bool same(const nav::DeadReckoningConfig& a, const nav::DeadReckoningConfig& b);
 bool same(const nav::MagneticNoise& a, const nav::MagneticNoise& b);
 bool same(const transit::TransitModel& a, const transit::TransitModel& b);
+bool same(const std::optional<calibration::MagneticDeviation>& a,
+          const std::optional<calibration::MagneticDeviation>& b);
 // Every field, including those plansd.toml does not set.
 bool same(const nav::NavigatorConfig& a, const nav::NavigatorConfig& b);
 

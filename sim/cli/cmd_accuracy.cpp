@@ -10,12 +10,11 @@
 #include "sim/accuracy_report.hpp"
 #include "sim/cli/commands.hpp"
 #include "sim/cli/common.hpp"
-#include "tools/plansctl/args.hpp"
+#include "tools/cli/args.hpp"
 
 namespace plans::sim::cli {
 
 using plans::cli::Options;
-using plans::cli::UsageError;
 
 const char* const accuracy_help = R"(usage: plans-sim accuracy [--out-dir DIR] [--runs N] [--hours H] [--seed S] [--threads T]
 
@@ -46,7 +45,7 @@ void write_file(const std::filesystem::path& p, const std::string& text) {
 
 int run_accuracy(std::span<const std::string> args, std::ostream& out) {
   const Options opt(args, {"out-dir", "runs", "hours", "seed", "threads"}, {});
-  if (!opt.positional().empty()) throw UsageError("unexpected argument '" + opt.positional()[0] + "'");
+  opt.max_positional(0);
   const std::filesystem::path dir = opt.value("out-dir").value_or("docs");
   MonteCarloOptions mc;
   mc.runs = static_cast<int>(integer_option(opt, "runs", 1, 1000, 20));

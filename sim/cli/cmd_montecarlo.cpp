@@ -9,12 +9,11 @@
 #include "sim/cli/commands.hpp"
 #include "sim/cli/common.hpp"
 #include "sim/monte_carlo.hpp"
-#include "tools/plansctl/args.hpp"
+#include "tools/cli/args.hpp"
 
 namespace plans::sim::cli {
 
 using plans::cli::Options;
-using plans::cli::UsageError;
 
 const char* const scenarios_help = R"(usage: plans-sim scenarios [--json]
 
@@ -45,7 +44,7 @@ is honest); nees the mean position NEES (2 is honest).
 
 int run_scenarios(std::span<const std::string> args, std::ostream& out) {
   const Options opt(args, {}, {"json"});
-  if (!opt.positional().empty()) throw UsageError("unexpected argument '" + opt.positional()[0] + "'");
+  opt.max_positional(0);
   const auto all = all_scenarios();
   if (opt.flag("json")) {
     nlohmann::ordered_json j = nlohmann::ordered_json::array();
@@ -59,7 +58,7 @@ int run_scenarios(std::span<const std::string> args, std::ostream& out) {
 
 int run_montecarlo(std::span<const std::string> args, std::ostream& out) {
   const Options opt(args, {"scenario", "runs", "hours", "seed", "threads", "series"}, {"json"});
-  if (!opt.positional().empty()) throw UsageError("unexpected argument '" + opt.positional()[0] + "'");
+  opt.max_positional(0);
   const Scenario s = scenario_option(opt);
   MonteCarloOptions mc;
   mc.runs = static_cast<int>(integer_option(opt, "runs", 1, 1000, 20));

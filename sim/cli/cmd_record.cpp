@@ -6,7 +6,7 @@
 #include "sim/cli/commands.hpp"
 #include "sim/cli/common.hpp"
 #include "sim/record.hpp"
-#include "tools/plansctl/args.hpp"
+#include "tools/cli/args.hpp"
 
 namespace plans::sim::cli {
 
@@ -36,7 +36,7 @@ Prints one line: frames, sentences, fixes and bytes written.
 
 int run_record(std::span<const std::string> args, std::ostream& out) {
   const Options opt(args, {"scenario", "hours", "out", "seed"}, {"force"});
-  if (!opt.positional().empty()) throw UsageError("unexpected argument '" + opt.positional()[0] + "'");
+  opt.max_positional(0);
   const Scenario s = scenario_option(opt);
   RecordOptions ro;
   ro.hours = opt.number("hours", 0.01, 240);

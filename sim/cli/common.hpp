@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "sim/monte_carlo.hpp"
-#include "tools/plansctl/args.hpp"
+#include "tools/cli/args.hpp"
 
 namespace plans::sim::cli {
 

@@ -1,12 +1,6 @@
 // plans-sim: the PLANS scenario simulator.
-#include <exception>
-#include <iostream>
-#include <span>
-#include <string>
-#include <vector>
-
 #include "sim/cli/commands.hpp"
-#include "tools/plansctl/args.hpp"
+#include "tools/cli/program.hpp"
 
 namespace {
 
@@ -29,47 +23,18 @@ Shipped data (magnetic models, elevation) is found in $PLANS_DATA_DIR, beside th
 Exit status: 0 done, 1 failed, 2 bad usage.
 )";
 
-struct Command {
-  const char* name;
-  int (*run)(std::span<const std::string>, std::ostream&);
-  const char* help;
-};
-
 }  // namespace
 
 int main(int argc, char** argv) {
-  namespace cli = plans::sim::cli;
-  const std::vector<std::string> args(argv + 1, argv + argc);
-  if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
-    (args.empty() ? std::cerr : std::cout) << kUsage;
-    return args.empty() ? 2 : 0;
-  }
-  const Command commands[] = {
-      {"scenarios", cli::run_scenarios, cli::scenarios_help},
-      {"montecarlo", cli::run_montecarlo, cli::montecarlo_help},
-      {"accuracy", cli::run_accuracy, cli::accuracy_help},
-      {"record", cli::run_record, cli::record_help},
-  };
-  for (const auto& c : commands) {
-    if (args[0] != c.name) continue;
-    const std::span<const std::string> rest(args.begin() + 1, args.end());
-    for (const auto& a : rest) {
-      if (a == "--help" || a == "-h") {
-        std::cout << c.help;
-        return 0;
-      }
-    }
-    try {
-      return c.run(rest, std::cout);
-    } catch (const plans::cli::UsageError& e) {
-      std::cerr << "plans-sim " << c.name << ": " << e.what() << "\n(see 'plans-sim " << c.name
-                << " --help')\n";
-      return 2;
-    } catch (const std::exception& e) {
-      std::cerr << "plans-sim " << c.name << ": " << e.what() << "\n";
-      return 1;
-    }
-  }
-  std::cerr << "plans-sim: unknown command '" << args[0] << "'\n\n" << kUsage;
-  return 2;
+  namespace sim = plans::sim::cli;
+  const plans::cli::Program program{
+      "plans-sim",
+      kUsage,
+      {
+          {"scenarios", sim::run_scenarios, sim::scenarios_help},
+          {"montecarlo", sim::run_montecarlo, sim::montecarlo_help},
+          {"accuracy", sim::run_accuracy, sim::accuracy_help},
+          {"record", sim::run_record, sim::record_help},
+      }};
+  return plans::cli::run_main(program, argc, argv);
 }

@@ -104,7 +104,9 @@ TEST(Same, NoticesAChangeInAnyNavigatorField) {
 // equality.cpp names every field of these structs. A new field there must be added to same() (and,
 // if users should set it, to the schema and etc/plansd.toml); this fails to say so. Sizes on LP64.
 TEST(Same, KnowsEveryNavigatorField) {
-  EXPECT_EQ(sizeof(nav::NavigatorConfig), 648U) << "NavigatorConfig changed: update daemon/config";
+  // 712 with the calibrations (magnetic_deviation, gyro_misalignment_rad), which are compared but
+  // come from the database, not from keys.
+  EXPECT_EQ(sizeof(nav::NavigatorConfig), 712U) << "NavigatorConfig changed: update daemon/config";
   EXPECT_EQ(sizeof(nav::ProcessModel), 104U) << "ProcessModel changed: update daemon/config";
   EXPECT_EQ(sizeof(transit::TransitModel), 128U) << "TransitModel changed: update daemon/config";
   EXPECT_EQ(sizeof(nav::DeadReckoningConfig), 40U) << "DeadReckoningConfig changed";
@@ -128,6 +130,16 @@ TEST(FilterConfigEquality, ComparesStartModelAndCheckpoint) {
   EXPECT_FALSE(base == other);
   other = base;
   other.navigator.gate_sigma[0] = 1;
+  EXPECT_FALSE(base == other);
+  other = base;
+  other.navigator.magnetic_deviation = calibration::MagneticDeviation{};
+  EXPECT_FALSE(base == other);
+  FilterConfig calibrated = other;
+  EXPECT_TRUE(calibrated == other);
+  calibrated.navigator.magnetic_deviation->b2_rad = 0.01;
+  EXPECT_FALSE(calibrated == other);
+  other = base;
+  other.navigator.gyro_misalignment_rad = 0.01;
   EXPECT_FALSE(base == other);
 }
 

@@ -25,3 +25,12 @@ target_compile_definitions(tools_test_plansctl_client PRIVATE PLANSCTL="$<TARGET
 add_dependencies(tools_test_plansctl_client plansctl)
 plans_warnings(tools_test_plansctl_client)
 gtest_discover_tests(tools_test_plansctl_client TEST_PREFIX "tools." DISCOVERY_TIMEOUT 60)
+
+# plansctl calibration against real SQLite files, read back with the storage library.
+add_executable(tools_test_plansctl_calibration test_plansctl_calibration.cpp)
+target_link_libraries(tools_test_plansctl_calibration PRIVATE plans_storage nlohmann_json::nlohmann_json
+                      GTest::gtest GTest::gtest_main)
+target_compile_definitions(tools_test_plansctl_calibration PRIVATE PLANSCTL="$<TARGET_FILE:plansctl>")
+add_dependencies(tools_test_plansctl_calibration plansctl)
+plans_warnings(tools_test_plansctl_calibration)
+gtest_discover_tests(tools_test_plansctl_calibration TEST_PREFIX "tools." DISCOVERY_TIMEOUT 60)

@@ -5,9 +5,11 @@
 #include <charconv>
 #include <stdexcept>
 
-#include "tools/plansctl/args.hpp"
+#include "tools/cli/args.hpp"
 
-namespace plans::cli {
+namespace plans::plansctl {
+
+using cli::UsageError;
 
 namespace {
 
@@ -127,4 +129,4 @@ nlohmann::ordered_json ApiClient::get(const std::string& path, const Params& par
   return body;
 }
 
-}  // namespace plans::cli
+}  // namespace plans::plansctl

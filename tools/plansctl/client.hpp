@@ -8,7 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
-namespace plans::cli {
+namespace plans::plansctl {
 
 inline constexpr const char* kDefaultApiUrl = "http://127.0.0.1:8947";
 
@@ -41,4 +41,4 @@ class ApiClient {
   ApiUrl url_;
 };
 
-}  // namespace plans::cli
+}  // namespace plans::plansctl

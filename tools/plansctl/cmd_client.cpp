@@ -9,11 +9,14 @@
 #include <nlohmann/json.hpp>
 
 #include "api/time.hpp"
-#include "tools/plansctl/args.hpp"
+#include "tools/cli/args.hpp"
 #include "tools/plansctl/client.hpp"
 #include "tools/plansctl/commands.hpp"
 
-namespace plans::cli {
+namespace plans::plansctl {
+
+using cli::Options;
+using cli::UsageError;
 
 const char* const status_help = R"(usage: plansctl status [--url URL] [--json]
 
@@ -59,12 +62,6 @@ using Json = nlohmann::ordered_json;
 
 ApiClient client_from(const Options& opt) {
   return ApiClient(parse_api_url(opt.value("url").value_or(kDefaultApiUrl)));
-}
-
-void no_positional(const Options& opt) {
-  if (!opt.positional().empty()) {
-    throw UsageError("unexpected argument '" + opt.positional()[0] + "'");
-  }
 }
 
 // A number of the document with `decimals` digits, or "-" when it is missing or null.
@@ -164,7 +161,7 @@ void print_track(const Json& j, std::ostream& out) {
 
 int run_status(std::span<const std::string> args, std::ostream& out) {
   const Options opt(args, {"url"}, {"json"});
-  no_positional(opt);
+  opt.max_positional(0);
   const Json j = client_from(opt).get("/api/v1/health");
   if (opt.flag("json")) {
     out << j.dump() << "\n";
@@ -176,7 +173,7 @@ int run_status(std::span<const std::string> args, std::ostream& out) {
 
 int run_position(std::span<const std::string> args, std::ostream& out) {
   const Options opt(args, {"url"}, {"json"});
-  no_positional(opt);
+  opt.max_positional(0);
   const Json j = client_from(opt).get("/api/v1/position");
   if (opt.flag("json")) {
     out << j.dump() << "\n";
@@ -188,7 +185,7 @@ int run_position(std::span<const std::string> args, std::ostream& out) {
 
 int run_track(std::span<const std::string> args, std::ostream& out) {
   const Options opt(args, {"url", "since", "until", "limit"}, {"json"});
-  no_positional(opt);
+  opt.max_positional(0);
   std::vector<std::pair<std::string, std::string>> params;
   for (const char* key : {"since", "until"}) {
     const auto text = opt.value(key);
@@ -214,4 +211,4 @@ int run_track(std::span<const std::string> args, std::ostream& out) {
   return 0;
 }
 
-}  // namespace plans::cli
+}  // namespace plans::plansctl

@@ -5,10 +5,13 @@
 #include <nlohmann/json.hpp>
 
 #include "filter/gridref.hpp"
-#include "tools/plansctl/args.hpp"
+#include "tools/cli/args.hpp"
 #include "tools/plansctl/commands.hpp"
 
-namespace plans::cli {
+namespace plans::plansctl {
+
+using cli::Options;
+using cli::UsageError;
 
 const char* const convert_help = R"(usage: plansctl convert --lat DEG --lon DEG [--json]
 
@@ -23,7 +26,7 @@ exceptions), UPS beyond, and MGRS to 1 m.
 
 int run_convert(std::span<const std::string> args, std::ostream& out) {
   const Options opt(args, {"lat", "lon"}, {"json"});
-  if (!opt.positional().empty()) throw UsageError("unexpected argument '" + opt.positional()[0] + "'");
+  opt.max_positional(0);
   const double lat = opt.number("lat", -90, 90);
   const double lon = opt.number("lon", -360, 360);
   const auto g = gridref::to_grid(lat, lon);
@@ -59,4 +62,4 @@ int run_convert(std::span<const std::string> args, std::ostream& out) {
   return 0;
 }
 
-}  // namespace plans::cli
+}  // namespace plans::plansctl

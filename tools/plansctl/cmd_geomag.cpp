@@ -10,10 +10,14 @@
 
 #include "filter/geomag.hpp"
 #include "geodata/geodata.hpp"
-#include "tools/plansctl/args.hpp"
+#include "tools/cli/args.hpp"
 #include "tools/plansctl/commands.hpp"
 
-namespace plans::cli {
+namespace plans::plansctl {
+
+using cli::Options;
+using cli::UsageError;
+using cli::parse_number;
 
 const char* const geomag_help = R"(usage: plansctl geomag --lat DEG --lon DEG [--height-km KM] [--date DATE] [--model NAME] [--json]
 
@@ -72,7 +76,7 @@ std::string hemi(double v, char pos, char neg) {
 
 int run_geomag(std::span<const std::string> args, std::ostream& out) {
   const Options opt(args, {"lat", "lon", "height-km", "date", "model"}, {"json"});
-  if (!opt.positional().empty()) throw UsageError("unexpected argument '" + opt.positional()[0] + "'");
+  opt.max_positional(0);
   const double lat = opt.number("lat", -90, 90);
   const double lon = opt.number("lon", -360, 360);
   const double height_km = opt.optional_number("height-km", -10, 1000).value_or(0.0);
@@ -143,4 +147,4 @@ int run_geomag(std::span<const std::string> args, std::ostream& out) {
   return 0;
 }
 
-}  // namespace plans::cli
+}  // namespace plans::plansctl

@@ -21,10 +21,13 @@
 #include "bridges/nmea/clock.hpp"
 #include "bridges/nmea/framer.hpp"
 #include "bridges/nmea/parser.hpp"
-#include "tools/plansctl/args.hpp"
+#include "tools/cli/args.hpp"
 #include "tools/plansctl/commands.hpp"
 
-namespace plans::cli {
+namespace plans::plansctl {
+
+using cli::Options;
+using cli::UsageError;
 
 const char* const nmea_help = R"(usage: plansctl nmea FILE [--json]
 
@@ -192,7 +195,7 @@ int run_nmea(std::span<const std::string> args, std::istream& stdin_stream, std:
              std::ostream& err) {
   const Options opt(args, {}, {"json"});
   if (opt.positional().empty()) throw UsageError("FILE is required ('-' for standard input)");
-  if (opt.positional().size() > 1) throw UsageError("unexpected argument '" + opt.positional()[1] + "'");
+  opt.max_positional(1);
   const std::string& file = opt.positional()[0];
   const bool json = opt.flag("json");
 
@@ -256,4 +259,4 @@ int run_nmea(std::span<const std::string> args, std::istream& stdin_stream, std:
   return n.invalid() == 0 ? 0 : 1;
 }
 
-}  // namespace plans::cli
+}  // namespace plans::plansctl

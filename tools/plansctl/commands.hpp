@@ -7,7 +7,9 @@
 #include <span>
 #include <string>
 
-namespace plans::cli {
+#include "tools/cli/program.hpp"
+
+namespace plans::plansctl {
 
 int run_geomag(std::span<const std::string> args, std::ostream& out);
 int run_convert(std::span<const std::string> args, std::ostream& out);
@@ -19,6 +21,9 @@ int run_nmea(std::span<const std::string> args, std::istream& in, std::ostream& 
 int run_status(std::span<const std::string> args, std::ostream& out);
 int run_position(std::span<const std::string> args, std::ostream& out);
 int run_track(std::span<const std::string> args, std::ostream& out);
+// calibration list / add (--db, default /var/lib/plans/plans.db): exit 1 when the database cannot
+// be read or written; notes go to io.err.
+int run_calibration(std::span<const std::string> args, const cli::Io& io);
 
 extern const char* const geomag_help;
 extern const char* const convert_help;
@@ -26,5 +31,6 @@ extern const char* const nmea_help;
 extern const char* const status_help;
 extern const char* const position_help;
 extern const char* const track_help;
+extern const char* const calibration_help;
 
-}  // namespace plans::cli
+}  // namespace plans::plansctl

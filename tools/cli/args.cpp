@@ -1,4 +1,4 @@
-#include "tools/plansctl/args.hpp"
+#include "tools/cli/args.hpp"
 
 #include <charconv>
 #include <cmath>
@@ -9,7 +9,10 @@ namespace plans::cli {
 std::optional<double> parse_number(const std::string& text) {
   const char* first = text.data();
   const char* last = first + text.size();
-  if (first != last && *first == '+') ++first;  // from_chars takes no leading '+'
+  if (first != last && *first == '+') {
+    ++first;  // from_chars takes no leading '+' …
+    if (first != last && *first == '-') return std::nullopt;  // … and "+-1" is no number
+  }
   double v = 0;
   const auto [ptr, ec] = std::from_chars(first, last, v);
   if (ec != std::errc{} || ptr != last || first == last || !std::isfinite(v)) return std::nullopt;
@@ -66,6 +69,10 @@ std::optional<double> Options::optional_number(const std::string& name, double l
     throw UsageError(msg.str());
   }
   return v;
+}
+
+void Options::max_positional(std::size_t count) const {
+  if (positional_.size() > count) throw UsageError("unexpected argument '" + positional_[count] + "'");
 }
 
 double Options::number(const std::string& name, double lo, double hi) const {
