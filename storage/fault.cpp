@@ -33,6 +33,11 @@ Fault classify(const StorageError& e) {
   } else if (primary == SQLITE_FULL || err == ENOSPC || err == EDQUOT) {
     f.kind = FaultKind::disk_full;
     f.reason = "disk full";
+  } else if (err == EFBIG) {
+    // SQLite reports a write beyond the process's RLIMIT_FSIZE (or the filesystem's largest file)
+    // as a plain I/O error; it is the disk refusing to grow the file, and passes the same way.
+    f.kind = FaultKind::disk_full;
+    f.reason = "disk full: file size limit reached";
   } else if (e.code() == SQLITE_READONLY_DBMOVED) {
     f.kind = FaultKind::file_removed;
     f.reason = "database file removed";

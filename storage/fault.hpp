@@ -11,7 +11,7 @@ namespace plans::storage {
 
 enum class FaultKind {
   none,
-  disk_full,     // SQLITE_FULL, ENOSPC, EDQUOT, or the configured size limit reached
+  disk_full,     // SQLITE_FULL, ENOSPC, EDQUOT, EFBIG (a file-size limit), or the configured size limit reached
   read_only,     // the file, its directory or the filesystem cannot be written
   file_removed,  // the database file was deleted (or renamed away) while open
   file_replaced, // another file now sits at the database's path

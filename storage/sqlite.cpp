@@ -22,11 +22,29 @@ std::string describe(const std::string& message, int code, int system_errno,
   return s;
 }
 
+// sqlite3_system_errno is the thread's errno when the error reached the connection, which the
+// rollback after a failed write has often overwritten by then (a write past RLIMIT_FSIZE reads 0,
+// not EFBIG). The unix VFS keeps the errno of each file's latest failure: ask the WAL (or rollback
+// journal), where commits write, then the database file, where checkpoints do. (Such an errno may
+// be left from an earlier failure of that file, hence only when SQLite gives none.)
+int file_errno(sqlite3* db) {
+  int e = 0;
+  sqlite3_file* journal = nullptr;
+  if (sqlite3_file_control(db, "main", SQLITE_FCNTL_JOURNAL_POINTER, &journal) == SQLITE_OK && journal != nullptr &&
+      journal->pMethods != nullptr &&
+      journal->pMethods->xFileControl(journal, SQLITE_FCNTL_LAST_ERRNO, &e) == SQLITE_OK && e != 0) {
+    return e;
+  }
+  e = 0;
+  return sqlite3_file_control(db, "main", SQLITE_FCNTL_LAST_ERRNO, &e) == SQLITE_OK ? e : 0;
+}
+
 // The error of a connection, read before anything else can overwrite it.
 StorageError error_of(sqlite3* db, int rc, const std::filesystem::path& path, std::string_view sql) {
   const int code = db != nullptr ? sqlite3_extended_errcode(db) : rc;
   const std::string message = db != nullptr ? sqlite3_errmsg(db) : sqlite3_errstr(rc);
-  const int sys = db != nullptr ? sqlite3_system_errno(db) : 0;
+  int sys = db != nullptr ? sqlite3_system_errno(db) : 0;
+  if (sys == 0 && db != nullptr && (rc & 0xff) == SQLITE_IOERR) sys = file_errno(db);
   // sqlite3_extended_errcode can lag behind rc for errors that did not go through the connection.
   return StorageError(message, (code & 0xff) == (rc & 0xff) ? code : rc, sys, path, std::string(sql));
 }

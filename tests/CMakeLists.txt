@@ -45,9 +45,9 @@ if(TARGET plansd)
   plans_add_tests(system LIBS plans_daemon nlohmann_json::nlohmann_json PkgConfig::CPP_HTTPLIB util)
   foreach(src IN LISTS system_sources)
     get_filename_component(name ${src} NAME_WE)
-    add_dependencies(system_${name} plansd plans-sim)
+    add_dependencies(system_${name} plansd plans-sim plansctl)
     target_compile_definitions(system_${name} PRIVATE PLANSD="$<TARGET_FILE:plansd>"
-                               PLANS_SIM="$<TARGET_FILE:plans-sim>")
+                               PLANS_SIM="$<TARGET_FILE:plans-sim>" PLANSCTL="$<TARGET_FILE:plansctl>")
   endforeach()
   # The daemon on vcan0, inside User-Mode Linux (tests/uml/run-in-uml). Not in the Sanitize build:
   # ASan cannot run in UML's 512 GiB address space (tests/socketcan/vcan.cmake), and plansd there

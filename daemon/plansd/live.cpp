@@ -231,7 +231,7 @@ int run_live(const config::DaemonConfig& c, daemon::Logger& log, const Reload& r
       if (auto line = aiding_sentence(*snap)) receiver->write_line(*line);
     }
     {
-      auto [health, problems, state] = storage.health();
+      auto [health, problems, state] = storage.health(log);
       filter.set_external(health, std::move(problems), std::move(state));
     }
     notifier.watchdog();

@@ -78,23 +78,42 @@ Persistence::Persistence(const config::DaemonConfig& c, daemon::CoreConfig& core
   open.create_fresh_if_unusable = c.storage.create_fresh_if_unusable;
   open.vehicle_id = vehicle_;
   open.config_fingerprint = fingerprint_;
-  {
+  // A database refused as unusable stops the start (the operator decides, unless configured to
+  // start a fresh one). One that cannot be written now (read-only, disk full) does not: plansd
+  // navigates, reads what it can, and the writer keeps retrying.
+  std::string unwritable;
+  try {
     auto opened = storage::open_or_create(path_, open);
     if (!opened.notice.empty()) log.warning("storage: " + opened.notice);
     log.info("storage: " + path_.string() + (opened.created ? " (created)" : ""));
+  } catch (const storage::UnusableDatabase&) {
+    throw;
+  } catch (const storage::StorageError& e) {
+    unwritable = e.what();
+    log.err(std::string("storage: ") + e.what() + "; navigating without it until it can be written");
   }
-  const storage::Reader reader(path_);
   const auto now = std::chrono::floor<std::chrono::microseconds>(std::chrono::system_clock::now());
-  const auto snapshot = reader.latest_snapshot();
-  const auto decision = storage::decide(snapshot, now,
-                                        std::chrono::microseconds(std::llround(c.storage.resume_max_age_s * 1e6)),
-                                        vehicle_, fingerprint_);
+  std::optional<storage::Reader> reader;
+  std::optional<storage::SnapshotRow> snapshot;
+  try {
+    reader.emplace(path_);
+    snapshot = reader->latest_snapshot();
+  } catch (const storage::StorageError& e) {
+    if (unwritable.empty()) throw;  // opened a moment ago, unreadable now: not a state to guess in
+    reader.reset();
+    log.warning(std::string("storage: cannot read the saved state either: ") + e.what());
+  }
+  auto decision = storage::decide(snapshot, now,
+                                  std::chrono::microseconds(std::llround(c.storage.resume_max_age_s * 1e6)),
+                                  vehicle_, fingerprint_);
+  if (!reader) decision.message = "cold start: the database cannot be read (" + unwritable + ")";
   if (decision.resume && decision.state) {
     core.resume = daemon::CoreConfig::Resume{*decision.state, decision.gap_s};
   }
   core.start_note = decision.message;
   log.notice(decision.message);
-  const auto calibrations = apply_calibrations(reader, decision.resume ? snapshot : std::nullopt, core);
+  const auto calibrations =
+      reader ? apply_calibrations(*reader, decision.resume ? snapshot : std::nullopt, core) : std::vector<AppliedCalibration>{};
   for (const auto& applied : calibrations) {
     log.notice("calibration applied: " + applied.description);
     in_use_.push_back(applied.row);
@@ -108,6 +127,14 @@ Persistence::Persistence(const config::DaemonConfig& c, daemon::CoreConfig& core
   retention.max_age = std::chrono::microseconds(static_cast<std::int64_t>(c.storage.retention_days) * 86400LL * 1000000LL);
   retention.max_bytes = static_cast<std::uint64_t>(c.storage.retention_max_mb) * 1024ULL * 1024ULL;
   w.retention = retention;
+  // Retention's "now" is the newest track time stored (the receiver's UTC), so a replayed session
+  // from another year is not pruned as it is written, and a wrong system clock prunes nothing it
+  // should keep. Before the first track row: the system clock.
+  w.clock = [this] {
+    const std::int64_t us = newest_track_us_.load(std::memory_order_relaxed);
+    return us != kNoTrack ? storage::from_us(us)
+                          : std::chrono::floor<std::chrono::microseconds>(std::chrono::system_clock::now());
+  };
   writer_ = std::make_unique<storage::Writer>(w);
   writer_->push(storage::EventRow{now, decision.resume ? storage::EventKind::resume : storage::EventKind::cold_start,
                                   decision.message});
@@ -161,6 +188,8 @@ void Persistence::track(const daemon::TrackPoint& p) {
   r.sigma_heading_deg = p.sigma_heading_deg;
   r.gyro_mode = std::string(storage::gyro_mode_name(p.gyro_mode));
   r.status = std::string(bus::name(p.health));
+  const std::int64_t us = storage::to_us(r.time);
+  if (us > newest_track_us_.load(std::memory_order_relaxed)) newest_track_us_.store(us, std::memory_order_relaxed);
   writer_->push(std::move(r));
 }
 
@@ -188,12 +217,31 @@ Journal journal(Persistence* storage, daemon::Logger& log) {
   return j;
 }
 
-std::tuple<bus::Health, std::vector<std::string>, std::string> Persistence::health() const {
+std::tuple<bus::Health, std::vector<std::string>, std::string> Persistence::health(daemon::Logger& log) {
   const auto s = writer_->status();
-  if (s.ok) return {bus::Health::ok, {}, "ok"};
-  std::string line = "storage: " + s.fault + " (" + std::to_string(s.pending_rows) + " rows waiting, " +
-                     std::to_string(s.dropped_rows) + " dropped)";
-  return {bus::Health::degraded, {line}, s.fault};
+  const auto now = std::chrono::steady_clock::now();
+  // A removed or replaced file is noticed by the writer at its next commit, which opens it anew and
+  // goes on at once: say so in the log, and in health for a while.
+  if (s.recreations > recreations_seen_) {
+    recreations_seen_ = s.recreations;
+    recreated_at_ = now;
+    recreated_why_ = "storage: " + s.last_fault + ": " + path_.string() + "; a new database file was started";
+    log.warning(recreated_why_);
+  }
+  std::vector<std::string> problems;
+  bus::Health health = bus::Health::ok;
+  std::string state = "ok";
+  if (recreated_at_ && now - *recreated_at_ < kRecreatedShown) {
+    problems.push_back(recreated_why_);
+    health = bus::Health::degraded;
+  }
+  if (!s.ok) {
+    problems.push_back("storage: " + s.fault + " (" + std::to_string(s.pending_rows) + " rows waiting, " +
+                       std::to_string(s.dropped_rows) + " dropped)");
+    health = bus::Health::degraded;
+    state = s.fault;
+  }
+  return {health, std::move(problems), std::move(state)};
 }
 
 bool Persistence::flush() { return writer_->flush(); }

@@ -3,7 +3,12 @@
 // filter's 1 Hz track and periodic full state go to the writer thread; the API's /track reads it.
 #pragma once
 
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "api/track.hpp"
@@ -30,8 +35,9 @@ class Persistence : public api::TrackSource {
   void restart(const std::string& detail);
   // The calibrations the filter was given at start (the latest of each kind in the database).
   const std::vector<storage::CalibrationRow>& calibrations() const { return in_use_; }
-  // For the filter's health: the writer's state as (health, problems, "ok" or the fault).
-  std::tuple<bus::Health, std::vector<std::string>, std::string> health() const;
+  // For the filter's health: the writer's state as (health, problems, "ok" or the fault). A new file
+  // started because the old one was removed is logged once and shown for a minute.
+  std::tuple<bus::Health, std::vector<std::string>, std::string> health(daemon::Logger& log);
   bool flush();
   api::TrackPage query(std::optional<bus::UtcTime> since, std::optional<bus::UtcTime> until,
                        int limit) const override;
@@ -40,7 +46,13 @@ class Persistence : public api::TrackSource {
   std::filesystem::path path_;
   std::string vehicle_, fingerprint_;
   std::vector<storage::CalibrationRow> in_use_;
-  std::unique_ptr<storage::Writer> writer_;
+  static constexpr std::int64_t kNoTrack = std::numeric_limits<std::int64_t>::min();
+  std::atomic<std::int64_t> newest_track_us_{kNoTrack};  // UTC µs of the newest track row pushed
+  static constexpr std::chrono::seconds kRecreatedShown{60};
+  std::uint64_t recreations_seen_ = 0;
+  std::optional<std::chrono::steady_clock::time_point> recreated_at_;
+  std::string recreated_why_;
+  std::unique_ptr<storage::Writer> writer_;  // last: its thread calls the clock above
 };
 
 // Puts the latest calibration of each kind into the filter's configuration (and, when one is newer

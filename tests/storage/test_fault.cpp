@@ -4,11 +4,13 @@
 
 #include <gtest/gtest.h>
 #include <sqlite3.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <csignal>
 #include <cstring>
 #include <set>
 #include <thread>
@@ -73,6 +75,11 @@ TEST(Classify, TheFaultsTheHealthApiNames) {
   EXPECT_EQ(classify(StorageError("moved", SQLITE_READONLY_DBMOVED, 0, p, "")).reason, "database file removed");
   EXPECT_EQ(classify(StorageError("database is locked", SQLITE_BUSY, 0, p, "BEGIN")).kind, FaultKind::locked);
   EXPECT_EQ(classify(UnusableDatabase(p, "corrupt")).kind, FaultKind::unusable);
+  // A write past RLIMIT_FSIZE: SQLite says "disk I/O error", the errno says why.
+  const Fault big = classify(StorageError("disk I/O error", SQLITE_IOERR_WRITE, EFBIG, p, "COMMIT"));
+  EXPECT_EQ(big.kind, FaultKind::disk_full);
+  EXPECT_EQ(big.reason, "disk full: file size limit reached");
+  EXPECT_FALSE(needs_reopen(big.kind));
   const Fault io = classify(StorageError("disk I/O error", SQLITE_IOERR_FSYNC, EIO, p, ""));
   EXPECT_EQ(io.kind, FaultKind::other);
   EXPECT_EQ(io.reason, "disk I/O error");  // SQLite's text
@@ -181,9 +188,10 @@ struct Failures {
   }
 };
 
-// Runs `scenario` in a child process, as nobody if this process is root. Returns what failed.
+// Runs `scenario` in a child process, as nobody if drop_root and this process is root. Returns what
+// failed.
 template <typename Scenario>
-std::string in_unprivileged_child(Scenario scenario) {
+std::string in_child(Scenario scenario, bool drop_root) {
   int fds[2];
   if (::pipe(fds) != 0) return "pipe failed";
   const pid_t pid = ::fork();
@@ -191,7 +199,8 @@ std::string in_unprivileged_child(Scenario scenario) {
   if (pid == 0) {
     ::close(fds[0]);
     Failures f;
-    if (::geteuid() == 0 && (::setresgid(65534, 65534, 65534) != 0 || ::setresuid(65534, 65534, 65534) != 0)) {
+    if (drop_root && ::geteuid() == 0 &&
+        (::setresgid(65534, 65534, 65534) != 0 || ::setresuid(65534, 65534, 65534) != 0)) {
       f.text = "SKIP: cannot drop root privileges (setresuid: " + std::string(std::strerror(errno)) + ")";
     } else {
       if (::getuid() == 65534) ::setenv("TMPDIR", "/tmp", 1);  // the parent's TMPDIR may be root's
@@ -221,6 +230,11 @@ std::string in_unprivileged_child(Scenario scenario) {
   ::waitpid(pid, &status, 0);
   if (!WIFEXITED(status)) out += "child did not exit normally (status " + std::to_string(status) + ")";
   return out;
+}
+
+template <typename Scenario>
+std::string in_unprivileged_child(Scenario scenario) {
+  return in_child(scenario, true);
 }
 
 TEST(ReadOnly, AReadOnlyFileStopsWritingStatusSaysSoAndMakingItWritableRecovers) {
@@ -277,6 +291,62 @@ TEST(ReadOnly, AReadOnlyDirectoryWithoutTheFileIsReadOnlyUntilItIsWritable) {
     f.check(recovered, "did not recover: " + writer.status().fault_detail);
     f.check(writer.flush(10s) && writer.status().rows_written >= 1, "row not written");
   });
+  if (failures.rfind("SKIP:", 0) == 0) GTEST_SKIP() << failures;
+  EXPECT_EQ(failures, "");
+}
+
+// ---------------------------------------------------------------------------------------------------
+// A file-size limit (RLIMIT_FSIZE: `ulimit -f`, systemd's LimitFSIZE=): the kernel refuses to grow
+// the file with EFBIG (plansd ignores SIGXFSZ), which SQLite reports as a plain I/O error. It is the
+// disk not taking the rows, as when it is full, and passes the same way. The limit is the whole
+// process's, so the scenario runs in a child.
+
+TEST(FileSizeLimit, IsADiskFullFaultAndRaisingTheLimitRecovers) {
+  const std::string failures = in_child(
+      [](Failures& f) {
+        ::signal(SIGXFSZ, SIG_IGN);
+        TempDir dir;
+        const auto path = dir / "plans.db";
+        Writer writer(quick(path));
+        for (int i = 0; i < 20; ++i) writer.push(test::track_row(i, utc_s(i)));
+        f.check(writer.flush(10s), "the first rows were not written");
+        const std::uint64_t written_before = writer.status().rows_written;
+        rlimit limit{};
+        ::getrlimit(RLIMIT_FSIZE, &limit);
+        const rlimit low{1, limit.rlim_max};  // no file may grow past its first byte
+        if (::setrlimit(RLIMIT_FSIZE, &low) != 0) {
+          f.text = "SKIP: setrlimit(RLIMIT_FSIZE): " + std::string(std::strerror(errno));
+          return;
+        }
+        for (int i = 20; i < 100; ++i) writer.push(test::track_row(i, utc_s(i)));
+        const bool faulted = eventually([&] { return !writer.status().ok; });
+        WriterStatus s = writer.status();
+        ::setrlimit(RLIMIT_FSIZE, &limit);  // before any check can return: TempDir must go
+        f.check(faulted, "no fault under a 1-byte file size limit");
+        f.check(s.fault_kind == FaultKind::disk_full,
+                "fault kind " + std::string(name(s.fault_kind)) + ": '" + s.fault + "' " + s.fault_detail);
+        f.check(s.fault == "disk full: file size limit reached", "fault is '" + s.fault + "'");
+        // SQLite's own errno for it is lost by then (0): the detail carries the file's.
+        f.check(s.fault_detail.find(path.string()) != std::string::npos &&
+                    s.fault_detail.find(std::strerror(EFBIG)) != std::string::npos,
+                "detail: " + s.fault_detail);
+        f.check(s.rows_written == written_before, "rows written past the limit");
+        f.check(s.pending_rows == 80, "pending " + std::to_string(s.pending_rows));
+        const bool recovered = eventually([&] { return writer.status().ok; });
+        f.check(recovered, "did not recover: " + writer.status().fault_detail);
+        f.check(writer.flush(10s), "flush failed after the limit was raised");
+        f.check(writer.status().recoveries == 1, "recoveries " + std::to_string(writer.status().recoveries));
+        f.check(seconds_in(path) == range(0, 100), "the file lacks rows");
+        bool recorded = false;
+        for (const EventRow& e : Reader(path).query_events(std::nullopt, std::nullopt, 10)) {
+          recorded |= e.kind == EventKind::storage_recovery &&
+                      e.detail.find("'disk full: file size limit reached'; 0 rows dropped") != std::string::npos;
+        }
+        f.check(recorded, "no storage_recovery event naming the file size limit");
+        f.check(Database::open(path, OpenMode::read_only).query_text("PRAGMA integrity_check") == "ok",
+                "integrity_check fails");
+      },
+      false);
   if (failures.rfind("SKIP:", 0) == 0) GTEST_SKIP() << failures;
   EXPECT_EQ(failures, "");
 }

@@ -2,7 +2,6 @@
 // loaded at start and applied (a calibrated odometer scale replaces the configured one exactly), is
 // named in the log and the events, and travels with every snapshot; every fix is stored with what
 // the filter made of it, and the filter's events (DG resets) are stored too.
-#include <cstring>
 #include <sstream>
 
 #include "tests/system/plansd_process.hpp"
@@ -14,19 +13,6 @@ std::string sql(const std::filesystem::path& db, const std::string& q) {
   auto r = run({"sqlite3", db.string(), q});
   while (!r.output.empty() && r.output.back() == '\n') r.output.pop_back();
   return r.output;
-}
-
-// A little-endian double as the SQL blob literal storage writes (rows.hpp encode_doubles).
-std::string blob_of(double v) {
-  unsigned char b[8];
-  std::memcpy(b, &v, sizeof b);  // this host is little-endian (x86-64, arm64 Linux)
-  std::string hex = "X'";
-  char two[3];
-  for (unsigned char c : b) {
-    std::snprintf(two, sizeof two, "%02X", c);
-    hex += two;
-  }
-  return hex + "'";
 }
 
 std::string replace(std::string text, const std::string& from, const std::string& to) {
@@ -60,14 +46,18 @@ TEST(PlansdCalibration, TheLatestCalibrationIsAppliedAtStartAndFixesAndEventsAre
   r = run({PLANSD, "--replay", session.string(), "--config", (dir / "wrong.toml").string(), "--db", db.string()});
   ASSERT_EQ(r.status, 0) << r.output;  // creates the database (and stores this run)
   ASSERT_EQ(sql(db, "DELETE FROM snapshot_calibration; DELETE FROM snapshots; DELETE FROM events; DELETE FROM fixes; "
-                    "DELETE FROM track; INSERT INTO calibration (kind, coefficients, obtained_us, method) VALUES "
-                    "('odometer_scale', " + blob_of(0.2500) + ", 1700000000000000, 'survey drive 2023'), "
-                    "('odometer_scale', " + blob_of(0.2094) + ", 1750000000000000, 'survey drive 2025');"),
+                    "DELETE FROM track;"),
             "");
+  for (const auto& [scale, method, obtained] : {std::tuple{"0.2094", "survey drive 2025", "2025-06-15T08:00:00Z"},
+                                                std::tuple{"0.2500", "survey drive 2023", "2023-06-15T08:00:00Z"}}) {
+    r = run({PLANSCTL, "calibration", "add", "--db", db.string(), "--kind", "odometer_scale", "--metres-per-pulse",
+             scale, "--method", method, "--obtained", obtained});
+    ASSERT_EQ(r.status, 0) << r.output;
+  }
   r = run({PLANSD, "--replay", session.string(), "--config", (dir / "wrong.toml").string(), "--db", db.string(),
            "--track-csv", (dir / "calibrated.csv").string()});
   ASSERT_EQ(r.status, 0) << r.output;
-  EXPECT_NE(r.output.find("calibration applied: odometer scale 0.209400 m/pulse, survey drive 2025, obtained 2025-06-15T"),
+  EXPECT_NE(r.output.find("calibration applied: odometer scale 0.209400 m/pulse, survey drive 2025, obtained 2025-06-15T08:00:00"),
             std::string::npos)
       << r.output;
   EXPECT_EQ(read_text(dir / "calibrated.csv"), read_text(dir / "reference.csv"));
@@ -75,8 +65,10 @@ TEST(PlansdCalibration, TheLatestCalibrationIsAppliedAtStartAndFixesAndEventsAre
   // The calibration in use is in the events and with every snapshot.
   EXPECT_EQ(sql(db, "SELECT count(*) FROM events WHERE kind = 'calibration' AND detail LIKE 'applied: odometer scale 0.209400%'"),
             "1");
+  EXPECT_EQ(sql(db, "SELECT count(*) FROM events WHERE kind = 'calibration' AND detail LIKE 'calibration entered:%'"),
+            "2");
   const auto snapshots = sql(db, "SELECT count(*) FROM snapshots");
-  EXPECT_GE(std::stoi(snapshots), 2);
+  EXPECT_GE(std::stoi(snapshots), 1);  // a replay outruns the writer, which keeps the newest waiting snapshot
   EXPECT_EQ(sql(db, "SELECT count(*) FROM snapshot_calibration WHERE kind = 'odometer_scale' AND "
                     "method = 'survey drive 2025'"),
             snapshots);
