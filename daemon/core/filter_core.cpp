@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <limits>
 #include <type_traits>
 
 #include "filter/overloaded.hpp"
@@ -150,6 +151,15 @@ void FilterCore::advance(bus::BusTime t) {
   emit(t);
 }
 
+void FilterCore::started_by_fix(nav::Fusion type, double t_s, double lat_rad, double lon_rad, double sigma_m) {
+  if (!on_fix_) return;
+  nav::FixReport r;
+  r.type = type, r.t_s = t_s, r.lat_rad = lat_rad, r.lon_rad = lon_rad, r.sigma_m = sigma_m;
+  r.innovation_north_m = r.innovation_east_m = std::numeric_limits<double>::quiet_NaN();  // nothing to compare with
+  r.accepted = true;
+  on_fix_(r, utc_at(bus::bus_time(t_s)));
+}
+
 void FilterCore::event(bus::BusTime t, CoreEventKind kind, std::string detail) {
   if (on_event_) on_event_(CoreEvent{t, utc_at(t), kind, std::move(detail)});
 }
@@ -238,9 +248,10 @@ void FilterCore::dispatch(double t_s, const bus::Payload& p) {
           },
           [&](const bus::GnssPosition& g) {
             if (!nav_) {
-              start_at(t_s, {g.lat_rad, g.lon_rad, g.height_msl_m.value_or(0.0)},
-                       g.sigma ? std::max(g.sigma->north_m, g.sigma->east_m)
-                               : g.hdop * config_.filter.gnss_sigma_per_hdop_m);
+              const double sigma = g.sigma ? std::max(g.sigma->north_m, g.sigma->east_m)
+                                           : g.hdop * config_.filter.gnss_sigma_per_hdop_m;
+              start_at(t_s, {g.lat_rad, g.lon_rad, g.height_msl_m.value_or(0.0)}, sigma);
+              started_by_fix(nav::Fusion::gnss_position, t_s, g.lat_rad, g.lon_rad, sigma);
               return;
             }
             if (g.sigma) {
@@ -260,7 +271,9 @@ void FilterCore::dispatch(double t_s, const bus::Payload& p) {
             }
             const double tca_s = bus::seconds(bus::BusTime(f.closest_approach.time_since_epoch() - *offset));
             if (!nav_) {
-              start_at(t_s, {f.lat_rad, f.lon_rad, 0.0}, f.static_sigma_m.value_or(config_.filter.transit_static_sigma_m));
+              const double sigma = f.static_sigma_m.value_or(config_.filter.transit_static_sigma_m);
+              start_at(t_s, {f.lat_rad, f.lon_rad, 0.0}, sigma);
+              started_by_fix(nav::Fusion::transit, tca_s, f.lat_rad, f.lon_rad, sigma);
               return;
             }
             nav_->on_transit_fix(tca_s, f.lat_rad, f.lon_rad, f.max_elevation_rad, f.direction, f.side,

@@ -116,6 +116,8 @@ class FilterCore {
   bus::Health assess(std::vector<std::string>& problems) const;
   void watch(bus::BusTime t);  // fixes and events since the last call, to their sinks
   void event(bus::BusTime t, CoreEventKind kind, std::string detail);
+  // The fix that gave the filter its start position, to the fix sink (used whole, compared with nothing).
+  void started_by_fix(nav::Fusion type, double t_s, double lat_rad, double lon_rad, double sigma_m);
   void flagged(bus::SensorId s, bool fault, bus::BusTime t);
 
   CoreConfig config_;

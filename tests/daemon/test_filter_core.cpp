@@ -229,6 +229,21 @@ TEST(FilterCoreEvents, ModeChangesAndDirectionalGyroResetsAreEvents) {
   EXPECT_EQ(resets.at(0).substr(0, 10), "DG reset 1");
 }
 
+TEST(FilterCoreEvents, TheFixThatStartsTheFilterIsReportedToo) {
+  Drive d(CoreConfig{});
+  Recorded r(d.core);
+  d.take(bus::UtcTick{bus::UtcTime{std::chrono::seconds(489110400)}});
+  d.take(bus::GnssPosition{70 * deg, -90 * deg, 100.0, 1.2, 1.5, std::nullopt});
+  ASSERT_TRUE(d.core.initialised());
+  ASSERT_EQ(r.fixes.size(), 1u);
+  const auto& [fix, utc] = r.fixes[0];
+  EXPECT_TRUE(fix.accepted);
+  EXPECT_TRUE(std::isnan(fix.innovation_north_m));
+  EXPECT_DOUBLE_EQ(fix.sigma_m, 1.2 * 5.0);  // HDOP × 5 m
+  EXPECT_DOUBLE_EQ(fix.lat_rad, 70 * deg);
+  EXPECT_EQ(utc, bus::UtcTime{std::chrono::seconds(489110400)});
+}
+
 TEST(FilterCoreEvents, EveryFixTakenGoesToTheFixSinkWithItsUtc) {
   Drive d;
   Recorded r(d.core);
