@@ -12,6 +12,15 @@
 namespace plans::geomag {
 namespace {
 
+// 'text', in quotes. Built by appending: GCC 12 at -O3 warns falsely (-Wrestrict, its bug 105329)
+// about "'" + std::string.
+std::string quoted(std::string_view text) {
+  std::string out;
+  out.reserve(text.size() + 2);
+  out.append(1, '\'').append(text).append(1, '\'');
+  return out;
+}
+
 // Reads a stream line by line, remembering the line number for error messages.
 class LineReader {
  public:
@@ -40,7 +49,7 @@ class LineReader {
                          std::string(expected) + ", found " + std::string(found));
   }
   [[noreturn]] void fail_here(std::string_view expected) const {
-    fail(expected, "'" + line_ + "'");
+    fail(expected, quoted(line_));
   }
   [[noreturn]] void fail_at_end(std::string_view expected) {
     ++number_;  // the line that is missing
@@ -51,14 +60,14 @@ class LineReader {
     double v = 0;
     const auto [end, ec] = std::from_chars(token.data(), token.data() + token.size(), v);
     if (ec != std::errc() || end != token.data() + token.size() || !std::isfinite(v))
-      fail(std::string(what) + " (a number)", "'" + std::string(token) + "'");
+      fail(std::string(what) + " (a number)", quoted(token));
     return v;
   }
   int integer(std::string_view token, std::string_view what) const {
     int v = 0;
     const auto [end, ec] = std::from_chars(token.data(), token.data() + token.size(), v);
     if (ec != std::errc() || end != token.data() + token.size())
-      fail(std::string(what) + " (an integer)", "'" + std::string(token) + "'");
+      fail(std::string(what) + " (an integer)", quoted(token));
     return v;
   }
 
@@ -153,7 +162,7 @@ MagneticModel MagneticModel::from_wmm_cof(std::istream& in, std::string_view sou
     if (n != n_next || m != m_next)
       rd.fail("n = " + std::to_string(n_next) + ", m = " + std::to_string(m_next) +
                   " (coefficients in order n = 1.., m = 0..n)",
-              "'" + rd.line() + "'");
+              quoted(rd.line()));
     main.g.push_back(rd.number(t[2], "g"));
     main.h.push_back(rd.number(t[3], "h"));
     sv.g.push_back(rd.number(t[4], "gdot"));
@@ -194,18 +203,18 @@ MagneticModel MagneticModel::from_igrf_table(std::istream& in, std::string_view 
   for (std::size_t i = 3; i + 1 < t.size(); ++i) {
     epochs.push_back(rd.number(t[i], "an epoch year"));
     if (epochs.size() > 1 && !(epochs.back() > epochs[epochs.size() - 2]))
-      rd.fail("epochs in ascending order", "'" + std::string(t[i]) + "'");
+      rd.fail("epochs in ascending order", quoted(t[i]));
   }
   const std::string_view span = t.back();
   const std::size_t dash = span.find('-');
   constexpr std::string_view span_text = "the secular-variation span 'YYYY-YY' (e.g. 2025-30)";
-  if (dash == std::string_view::npos) rd.fail(span_text, "'" + std::string(span) + "'");
+  if (dash == std::string_view::npos) rd.fail(span_text, quoted(span));
   const int sv_from = rd.integer(span.substr(0, dash), span_text);
   const int sv_to_digits = rd.integer(span.substr(dash + 1), span_text);
   int sv_to = sv_to_digits >= 100 ? sv_to_digits : sv_from - sv_from % 100 + sv_to_digits;
   if (sv_to <= sv_from && sv_to_digits < 100) sv_to += 100;
   if (sv_from != epochs.back() || sv_to <= sv_from)
-    rd.fail(std::string(span_text) + " starting at the last epoch", "'" + std::string(span) + "'");
+    rd.fail(std::string(span_text) + " starting at the last epoch", quoted(span));
   const std::size_t columns = 3 + epochs.size() + 1;
 
   std::vector<GaussCoefficients> main(epochs.size(), sized(0));

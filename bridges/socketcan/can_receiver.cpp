@@ -5,7 +5,9 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <span>
 #include <stdexcept>
+#include <string>
 #include <system_error>
 #include <utility>
 #include <variant>
@@ -13,12 +15,9 @@
 namespace plans::socketcan {
 namespace {
 
-// Datagrams read per wake-up before the loop looks at the stop eventfd again: bounds how long a
-// flooded bus can delay a stop, while still amortising epoll_wait() over bursts.
-constexpr int kBatchFrames = 64;
 // Frames still queued when the socket reports an error: the kernel reports the error first, but
 // these were received before the loss and are delivered before the socket is closed.
-constexpr int kDrainFrames = 1024;
+constexpr std::size_t kDrainFrames = 1024;
 // Starts the backoff's error messages, so they say which setting is wrong.
 constexpr std::string_view kBackoffSetting = "CAN reopen backoff";
 
@@ -53,6 +52,9 @@ std::string_view to_string(LinkState state) noexcept {
 void check_receiver_config(const ReceiverConfig& config) {
   check_socket_config(config.socket);
   io::check_backoff(config.backoff, kBackoffSetting);
+  if (config.coalesce < std::chrono::milliseconds(0) || config.coalesce > kMaxCoalesce)
+    throw std::invalid_argument("CAN receive coalescing wait is " + std::to_string(config.coalesce.count()) +
+                                " ms; expected 0 (off) to " + std::to_string(kMaxCoalesce.count()) + " ms");
 }
 
 CanReceiver::CanReceiver(ReceiverConfig config, FrameHandler on_frame, StatusHandler on_status)
@@ -91,6 +93,11 @@ void CanReceiver::run(std::stop_token stop) {
   wake_event.data.fd = wake_fd_.get();
   if (::epoll_ctl(epoll.get(), EPOLL_CTL_ADD, wake_fd_.get(), &wake_event) != 0)
     fail_system("epoll_ctl(eventfd)");
+  // The coalescing wait sleeps on the wake eventfd alone, so that queued frames do not end it.
+  io::UniqueFd pause(::epoll_create1(EPOLL_CLOEXEC));
+  if (!pause) fail_system("epoll_create1");
+  if (::epoll_ctl(pause.get(), EPOLL_CTL_ADD, wake_fd_.get(), &wake_event) != 0)
+    fail_system("epoll_ctl(eventfd)");
   drain_wake();  // a wake-up left over from an earlier stop
   const std::stop_callback on_stop(stop, [this] { wake(); });
 
@@ -110,7 +117,7 @@ void CanReceiver::run(std::stop_token stop) {
       backoff.reset();
       socket_drops_ = 0;
       report(status_of(LinkState::up));
-      std::optional<Loss> lost = serve(*socket, epoll.get(), stop);
+      std::optional<Loss> lost = serve(*socket, epoll.get(), pause.get(), stop);
       socket.reset();
       if (!lost) break;
       ++losses_;
@@ -133,7 +140,7 @@ void CanReceiver::run(std::stop_token stop) {
   report(status_of(LinkState::stopped));
 }
 
-std::optional<CanReceiver::Loss> CanReceiver::serve(CanSocket& socket, int epoll_fd,
+std::optional<CanReceiver::Loss> CanReceiver::serve(CanSocket& socket, int epoll_fd, int pause_fd,
                                                     const std::stop_token& stop) {
   epoll_event socket_event{};
   socket_event.events = EPOLLIN;  // EPOLLERR is always reported: ENETDOWN/ENODEV wake us too
@@ -145,6 +152,7 @@ std::optional<CanReceiver::Loss> CanReceiver::serve(CanSocket& socket, int epoll
     ~Unwatch() { ::epoll_ctl(epoll_fd, EPOLL_CTL_DEL, fd, nullptr); }
   } unwatch{epoll_fd, socket.fd()};
 
+  const int coalesce_ms = static_cast<int>(config_.coalesce.count());
   while (!stop.stop_requested()) {
     epoll_event events[2];
     const int n = ::epoll_wait(epoll_fd, events, 2, -1);
@@ -157,34 +165,57 @@ std::optional<CanReceiver::Loss> CanReceiver::serve(CanSocket& socket, int epoll
         drain_wake();
         continue;
       }
-      if (std::optional<Loss> loss = read_batch(socket)) return loss;
+      Read read = read_queued(socket, stop);
+      // While frames keep coming, read them once per coalescing wait instead of at each arrival;
+      // back to epoll_wait() once a read finds nothing.
+      while (!read.loss && read.datagrams > 0 && coalesce_ms > 0 && !stop.stop_requested()) {
+        epoll_event wake_event{};
+        const int woken = ::epoll_wait(pause_fd, &wake_event, 1, coalesce_ms);
+        if (woken < 0 && errno != EINTR) fail_system("epoll_wait");
+        if (woken > 0) {
+          drain_wake();
+          break;  // a stop (the only thing that writes the eventfd)
+        }
+        read = read_queued(socket, stop);
+      }
+      if (read.loss) return read.loss;
     }
   }
   return std::nullopt;
 }
 
-std::optional<CanReceiver::Loss> CanReceiver::read_batch(CanSocket& socket) {
-  for (int i = 0; i < kBatchFrames; ++i) {
-    Receipt receipt;
+CanReceiver::Read CanReceiver::read_queued(CanSocket& socket, const std::stop_token& stop) {
+  // A full batch means more may be queued: read again at once, without a round through
+  // epoll_wait(). A stop is seen between batches (the stop token, no system call needed).
+  Read read;
+  for (;;) {
+    std::span<const Receipt> batch;
     try {
-      receipt = socket.receive();
+      batch = socket.receive_batch();
     } catch (const SocketError& e) {
-      Loss loss{e.what(), e.code().value()};
-      for (int k = 0; k < kDrainFrames; ++k) {
-        try {
-          const Receipt queued = socket.receive();
-          if (std::holds_alternative<NothingQueued>(queued)) break;
-          account(queued);
-        } catch (const SocketError&) {
-          break;
-        }
-      }
-      return loss;
+      read.loss = Loss{e.what(), e.code().value()};
+      drain(socket);
+      return read;
     }
-    if (std::holds_alternative<NothingQueued>(receipt)) break;
-    account(receipt);
+    for (const Receipt& receipt : batch) account(receipt);
+    read.datagrams += batch.size();
+    if (batch.size() < kReceiveBatchFrames || stop.stop_requested()) return read;
   }
-  return std::nullopt;
+}
+
+void CanReceiver::drain(CanSocket& socket) {
+  std::size_t drained = 0;
+  while (drained < kDrainFrames) {
+    std::span<const Receipt> batch;
+    try {
+      batch = socket.receive_batch();
+    } catch (const SocketError&) {
+      return;
+    }
+    if (batch.empty()) return;
+    for (const Receipt& receipt : batch) account(receipt);
+    drained += batch.size();
+  }
 }
 
 void CanReceiver::account(const Receipt& receipt) {

@@ -1,7 +1,11 @@
 // The SocketCAN receiver: one thread that keeps a CanSocket open on the configured interface, hands
 // every frame to a callback, counts what it rejects, and survives the interface going away.
 //
-// An interface that is set down shows up as ENETDOWN from recvmsg(), one that is deleted (a USB
+// Frames are read in batches (CanSocket::receive_batch, one recvmmsg() for up to 64), so a
+// saturated bus costs a few system calls per batch rather than per frame; each frame keeps its own
+// kernel timestamp and drop count.
+//
+// An interface that is set down shows up as ENETDOWN from recvmmsg(), one that is deleted (a USB
 // adapter unplugged, `ip link del`) as ENODEV, and one that does not exist yet as if_nametoindex()
 // failing. Each of these closes the socket, reports `down` with the reason, and starts reopening
 // with exponential backoff until the interface is back and up; then frames flow again.
@@ -67,14 +71,24 @@ struct ReceiverStats {
   friend bool operator==(const ReceiverStats&, const ReceiverStats&) = default;
 };
 
+// The longest coalescing wait check_receiver_config() accepts.
+inline constexpr std::chrono::milliseconds kMaxCoalesce{100};
+
 struct ReceiverConfig {
   SocketConfig socket;
   // The wait before each reopen attempt; back to `initial` once a socket is up again.
   io::BackoffConfig backoff;
+  // After reading frames, the receiver waits this long before it reads again, so that what
+  // arrives meanwhile is read (and handed on) together: on a busy bus at most one wake-up per
+  // `coalesce` — a saturated 1 Mbit/s bus then costs 500 wake-ups a second instead of up to 8 000.
+  // A frame is delayed by at most this; its receive_time, the kernel's timestamp, is not. The
+  // first frame after a quiet spell is read at once. 0: read whenever frames arrive.
+  // [0, kMaxCoalesce].
+  std::chrono::milliseconds coalesce{2};
 };
 
-// Throws std::invalid_argument naming the field (check_socket_config, and io::check_backoff with
-// messages that start "CAN reopen backoff: ").
+// Throws std::invalid_argument naming the field (check_socket_config; io::check_backoff with
+// messages that start "CAN reopen backoff: "; the coalescing wait's range).
 void check_receiver_config(const ReceiverConfig& config);
 
 // Called on the receiver thread for every delivered frame. `drops_total` is the receiver's own drop
@@ -119,10 +133,20 @@ class CanReceiver {
     int error_number = 0;
   };
 
+  // What read_queued() did: the datagrams it read, and the loss if the socket reported an error.
+  struct Read {
+    std::size_t datagrams = 0;
+    std::optional<Loss> loss;
+  };
+
   // Serves one open socket until it is lost (returns why) or a stop is requested (returns nothing).
-  std::optional<Loss> serve(CanSocket& socket, int epoll_fd, const std::stop_token& stop);
-  // Reads what is queued, up to a batch; returns the loss if the socket reported an error.
-  std::optional<Loss> read_batch(CanSocket& socket);
+  // `pause_fd` is an epoll set holding only the wake eventfd: the coalescing wait.
+  std::optional<Loss> serve(CanSocket& socket, int epoll_fd, int pause_fd, const std::stop_token& stop);
+  // Reads what is queued, a batch (one recvmmsg) at a time, until a batch is not full or a stop is
+  // requested.
+  Read read_queued(CanSocket& socket, const std::stop_token& stop);
+  // After an error: delivers what was queued before it (up to a bound).
+  void drain(CanSocket& socket);
   void account(const Receipt& receipt);
   // Sleeps up to `wait`; false if a stop was requested.
   bool sleep_for(std::chrono::milliseconds wait, int epoll_fd, const std::stop_token& stop);

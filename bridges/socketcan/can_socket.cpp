@@ -8,6 +8,8 @@
 #include <sys/socket.h>
 #include <sys/uio.h>
 
+#include <algorithm>
+#include <array>
 #include <cctype>
 #include <cerrno>
 #include <cstdio>
@@ -78,6 +80,13 @@ void set_option(int fd, int level, int option, const T& value, std::string_view 
     fail(SocketStep::configure, errno, interface);
 }
 
+ClockReading read_clocks() noexcept {
+  ClockReading now;
+  now.realtime = RealtimeClock::now();
+  now.monotonic = MonotonicClock::now();
+  return now;
+}
+
 ifreq interface_request(const std::string& interface) {
   ifreq req{};
   // check_interface_name() guarantees the name and its NUL fit IFNAMSIZ.
@@ -86,6 +95,42 @@ ifreq interface_request(const std::string& interface) {
 }
 
 }  // namespace
+
+// recvmmsg()'s vector and what its entries point to. Room for a CAN FD frame per entry: anything
+// larger (CAN XL) is cut and flagged MSG_TRUNC.
+struct CanSocket::Batch {
+  struct alignas(canfd_frame) FrameBuffer {
+    std::byte bytes[CANFD_MTU];
+  };
+  struct alignas(cmsghdr) ControlBuffer {
+    std::byte bytes[kControlBufferBytes];
+  };
+  std::array<FrameBuffer, kReceiveBatchFrames> frames{};
+  std::array<ControlBuffer, kReceiveBatchFrames> controls{};
+  std::array<iovec, kReceiveBatchFrames> iovs{};
+  std::array<mmsghdr, kReceiveBatchFrames> messages{};
+  std::array<Receipt, kReceiveBatchFrames> receipts{};
+
+  // Entries the last call filled: the kernel rewrote their msg_controllen and msg_flags.
+  std::size_t filled = kReceiveBatchFrames;
+
+  // Points every entry at its buffers once, and resets what the last call changed.
+  void prepare() noexcept {
+    for (std::size_t i = 0; i < filled; ++i) {
+      iovs[i] = {frames[i].bytes, sizeof frames[i].bytes};
+      msghdr& m = messages[i].msg_hdr;
+      m = msghdr{};
+      m.msg_iov = &iovs[i];
+      m.msg_iovlen = 1;
+      m.msg_control = controls[i].bytes;
+      m.msg_controllen = sizeof controls[i].bytes;
+      messages[i].msg_len = 0;
+    }
+    filled = 0;
+  }
+};
+
+void CanSocket::BatchDeleter::operator()(Batch* batch) const noexcept { delete batch; }
 
 void check_interface_name(std::string_view name) {
   if (name.empty())
@@ -203,6 +248,20 @@ CanSocket::CanSocket(const SocketConfig& config) : interface_(config.interface) 
   socklen_t pending_len = sizeof pending;
   (void)::getsockopt(fd, SOL_SOCKET, SO_ERROR, &pending, &pending_len);
   if (!interface_up()) fail(SocketStep::check_up, ENETDOWN, interface_);
+  last_receive_time_ = MonotonicClock::now();  // nothing queued on the socket is older than this
+  batch_.reset(new Batch());
+}
+
+
+Receipt CanSocket::take(std::span<const std::byte> bytes, const msghdr& msg, const ClockReading& now) {
+  const Ancillary ancillary = parse_ancillary(msg);
+  if (ancillary.drops_total) drops_total_ = *ancillary.drops_total;
+
+  const auto decoded = decode_frame(bytes, msg.msg_flags);
+  if (const auto* reason = std::get_if<RejectReason>(&decoded)) return Rejected{*reason, drops_total_};
+  const MonotonicClock::time_point received = monotonic_receive_time(ancillary.kernel_time, now, last_receive_time_);
+  last_receive_time_ = received;
+  return ReceivedFrame{std::get<can::RawFrame>(decoded), ancillary.kernel_time, received, drops_total_};
 }
 
 Receipt CanSocket::receive() {
@@ -224,15 +283,30 @@ Receipt CanSocket::receive() {
     if (errno == EAGAIN || errno == EWOULDBLOCK) return NothingQueued{};
     fail(SocketStep::receive, errno, interface_);
   }
-  const MonotonicClock::time_point received = MonotonicClock::now();
+  return take(std::span<const std::byte>(frame, static_cast<std::size_t>(n)), msg, read_clocks());
+}
 
-  const Ancillary ancillary = parse_ancillary(msg);
-  if (ancillary.drops_total) drops_total_ = *ancillary.drops_total;
-
-  const auto decoded = decode_frame(std::span<const std::byte>(frame, static_cast<std::size_t>(n)),
-                                    msg.msg_flags);
-  if (const auto* reason = std::get_if<RejectReason>(&decoded)) return Rejected{*reason, drops_total_};
-  return ReceivedFrame{std::get<can::RawFrame>(decoded), ancillary.kernel_time, received, drops_total_};
+std::span<const Receipt> CanSocket::receive_batch() {
+  Batch& b = *batch_;
+  b.prepare();
+  int n = 0;
+  do {
+    n = ::recvmmsg(fd_.get(), b.messages.data(), static_cast<unsigned>(kReceiveBatchFrames), MSG_DONTWAIT,
+                   nullptr);
+  } while (n < 0 && errno == EINTR);
+  if (n < 0) {
+    if (errno == EAGAIN || errno == EWOULDBLOCK) return {};
+    fail(SocketStep::receive, errno, interface_);
+  }
+  const ClockReading now = read_clocks();
+  const auto count = static_cast<std::size_t>(n);
+  b.filled = count;
+  for (std::size_t i = 0; i < count; ++i) {
+    const mmsghdr& m = b.messages[i];
+    const std::size_t bytes = std::min<std::size_t>(m.msg_len, sizeof b.frames[i].bytes);
+    b.receipts[i] = take(std::span<const std::byte>(b.frames[i].bytes, bytes), m.msg_hdr, now);
+  }
+  return std::span<const Receipt>(b.receipts.data(), count);
 }
 
 bool CanSocket::wait_readable(std::chrono::milliseconds timeout) const {

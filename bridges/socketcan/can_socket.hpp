@@ -1,6 +1,7 @@
 // A raw SocketCAN socket bound to one interface, set up the way can-utils' candump does it: a
 // kernel-side filter on the configured IDs, software receive timestamps, the drop counter, and
-// recvmsg() to read each frame with its control messages.
+// recvmsg() to read a frame with its control messages — or recvmmsg() to read up to
+// kReceiveBatchFrames of them in one system call, which is what keeps a saturated bus cheap.
 //
 // Errors a user can cause are exceptions with a message that names the interface and says what was
 // expected: std::invalid_argument for a bad configuration (name too long, ID out of range), and
@@ -16,6 +17,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <string>
 #include <string_view>
@@ -38,12 +40,20 @@ struct FilterId {
 // The kernel accepts at most this many filters on one raw socket (CAN_RAW_FILTER_MAX).
 inline constexpr std::size_t kMaxFilterIds = 512;
 
+// What a socket asks for unless configured otherwise: more than the usual rmem_max (208 KiB), so
+// that the kernel grants the most it allows an unprivileged socket, twice its default queue
+// (≈ 560 frames, 70 ms of a saturated bus, to ride out a stalled receiving thread); raising
+// net.core.rmem_max to 1 MiB gives the whole request (≈ 2 700 frames, 0.3 s).
+inline constexpr int kDefaultReceiveBufferBytes = 1 << 20;
+
 struct SocketConfig {
   std::string interface;       // e.g. "can0", "vcan0": 1–15 characters, no '/', ':' or whitespace
   std::vector<FilterId> ids;   // the frames to deliver; empty = every frame; at most kMaxFilterIds
-  // SO_RCVBUF request in bytes; 0 keeps the kernel default (net.core.rmem_default). The kernel
-  // doubles the value and enforces a minimum of a few kilobytes, i.e. a handful of frames.
-  int receive_buffer_bytes = 0;
+  // SO_RCVBUF request in bytes; 0 keeps the kernel default (net.core.rmem_default, typically
+  // 208 KiB: about 280 queued frames, 35 ms of a saturated 1 Mbit/s bus). The kernel caps the
+  // request at net.core.rmem_max, doubles it, and enforces a minimum of a few kilobytes (a handful
+  // of frames). The default asks for kDefaultReceiveBufferBytes.
+  int receive_buffer_bytes = kDefaultReceiveBufferBytes;
 };
 
 // Throws std::invalid_argument naming the name and the rule it breaks (what Linux's
@@ -63,7 +73,7 @@ enum class SocketStep : std::uint8_t {
   configure,       // setsockopt(): filter, timestamps, drop counter, buffer size
   bind,            // bind() to the interface
   check_up,        // the interface's IFF_UP flag
-  receive,         // recvmsg()
+  receive,         // recvmsg() or recvmmsg()
 };
 
 // "CAN interface 'vcan0': <what failed, what it means here and what to do>: <strerror> (<ENAME>)".
@@ -106,6 +116,10 @@ struct NothingQueued {
 };
 using Receipt = std::variant<ReceivedFrame, Rejected, NothingQueued>;
 
+// The most datagrams one receive_batch() reads: 64 classic frames are 8 ms of a saturated 1 Mbit/s
+// bus, and the buffers for them (frames, control messages, headers, receipts) about 30 KiB.
+inline constexpr std::size_t kReceiveBatchFrames = 64;
+
 class CanSocket {
  public:
   // Opens a non-blocking raw CAN socket on config.interface with the filter, CAN FD frames and error
@@ -130,6 +144,14 @@ class CanSocket {
   // reports an error: ENETDOWN when the interface went down, ENODEV when it was deleted (each is
   // reported once; frames still queued can be read afterwards).
   [[nodiscard]] Receipt receive();
+  // Reads what is queued, up to kReceiveBatchFrames datagrams, in one recvmmsg() without blocking:
+  // each a ReceivedFrame or a Rejected (never NothingQueued), in queue order, exactly as receive()
+  // would have returned them one by one (each with its own kernel stamp and drop count; the clocks
+  // are read once for the batch). Empty when nothing is queued. An error the socket reports before
+  // the first datagram throws as receive() does; one that comes after a datagram was read is
+  // thrown by the next call (the kernel keeps it pending). The span is valid until the next
+  // receive_batch() on this socket or its destruction.
+  [[nodiscard]] std::span<const Receipt> receive_batch();
   // Waits up to `timeout` for a datagram or an error; true if receive() will not say NothingQueued
   // or will throw.
   [[nodiscard]] bool wait_readable(std::chrono::milliseconds timeout) const;
@@ -137,11 +159,23 @@ class CanSocket {
   [[nodiscard]] bool interface_up() const;
 
  private:
+  struct Batch;  // recvmmsg()'s buffers, allocated once per socket
+  struct BatchDeleter {
+    void operator()(Batch* batch) const noexcept;
+  };
+
+  // Turns one received datagram into a receipt: drop count, decode, receive time.
+  Receipt take(std::span<const std::byte> bytes, const msghdr& msg, const ClockReading& now);
+
   io::UniqueFd fd_;
   std::string interface_;
   unsigned ifindex_ = 0;
   TimestampSource timestamp_source_ = TimestampSource::none;
   std::uint32_t drops_total_ = 0;
+  // The receive time of the last frame (at first: when the socket was bound); no later frame was
+  // received before it.
+  MonotonicClock::time_point last_receive_time_{};
+  std::unique_ptr<Batch, BatchDeleter> batch_;
 };
 
 }  // namespace plans::socketcan

@@ -104,4 +104,18 @@ std::variant<can::RawFrame, RejectReason> decode_frame(std::span<const std::byte
   return f;
 }
 
+MonotonicClock::time_point monotonic_receive_time(const std::optional<RealtimePoint>& kernel_time,
+                                                  const ClockReading& now,
+                                                  MonotonicClock::time_point not_before) noexcept {
+  if (!kernel_time) return now.monotonic;
+  // The realtime clock was read first: the offset errs towards a later receive time, by the time
+  // between the two reads, and the upper bound catches that.
+  if (*kernel_time >= now.realtime) return now.monotonic;
+  const MonotonicClock::time_point low = std::min(not_before, now.monotonic);
+  // Compared before subtracting, so that no stamp, however far off, can overflow the arithmetic.
+  const auto window = std::chrono::duration_cast<RealtimePoint::duration>(now.monotonic - low);
+  if (*kernel_time <= now.realtime - window) return low;
+  return now.monotonic - std::chrono::duration_cast<MonotonicClock::duration>(now.realtime - *kernel_time);
+}
+
 }  // namespace plans::socketcan

@@ -1,6 +1,7 @@
-// Turning what recvmsg() returned on a raw CAN socket into a frame: the datagram itself, and the
-// control messages that carry its kernel timestamp and the socket's drop counter. Pure functions on
-// buffers, so they are tested without a CAN-capable kernel.
+// Turning what recvmsg()/recvmmsg() returned on a raw CAN socket into a frame: the datagram itself,
+// the control messages that carry its kernel timestamp and the socket's drop counter, and the
+// frame's receive time on the monotonic clock. Pure functions on buffers and times, so they are
+// tested without a CAN-capable kernel.
 #pragma once
 
 #include "bridges/can/raw_frame.hpp"
@@ -39,5 +40,22 @@ struct Ancillary {
 // bytes beyond `len` zeroed (all of them for a remote frame, which carries no data).
 [[nodiscard]] std::variant<can::RawFrame, RejectReason> decode_frame(std::span<const std::byte> bytes,
                                                                      int msg_flags) noexcept;
+
+// Both clocks, read one right after the other (CLOCK_REALTIME first) once a receive call returned.
+struct ClockReading {
+  RealtimePoint realtime{};
+  MonotonicClock::time_point monotonic{};
+};
+
+// When a frame was received, on CLOCK_MONOTONIC (ReceivedFrame::receive_time). The kernel's
+// CLOCK_REALTIME stamp is moved onto the monotonic clock with the offset between the two clocks at
+// `now`, and the result kept within [not_before, now.monotonic]: it cannot have been received after
+// the call that returned it, nor before the frame queued ahead of it (`not_before`: that frame's
+// receive time, or when the socket was opened). The bounds also contain a wall-clock step (date -s,
+// NTP) between the stamp and `now`, which would otherwise shift the stamp by the step. Without a
+// kernel stamp: now.monotonic, the time the frame reached user space.
+[[nodiscard]] MonotonicClock::time_point monotonic_receive_time(const std::optional<RealtimePoint>& kernel_time,
+                                                                const ClockReading& now,
+                                                                MonotonicClock::time_point not_before) noexcept;
 
 }  // namespace plans::socketcan

@@ -24,8 +24,13 @@ struct ReceivedFrame {
   // SO_TIMESTAMP on kernels without it), in CLOCK_REALTIME as the kernel gives it, nanosecond
   // resolution (microsecond with SO_TIMESTAMP). Empty when the kernel attached no timestamp.
   std::optional<RealtimePoint> kernel_time;
-  // CLOCK_MONOTONIC read in user space right after recvmsg() returned the frame. Later than the
-  // kernel time by the scheduling latency (typically tens of microseconds; more under load).
+  // When the frame was received, CLOCK_MONOTONIC (the bus clock's source): the kernel time moved
+  // onto CLOCK_MONOTONIC with the offset between the clocks read right after the receive call
+  // returned, kept between the previous frame's receive time and that read (see
+  // monotonic_receive_time in frame_decode.hpp). So frames read together in one batch keep their
+  // own times, and the scheduling latency before user space ran (tens of microseconds; more under
+  // load) does not delay them. Without a kernel time: that read itself. Never decreases from one
+  // frame of a socket to the next.
   MonotonicClock::time_point receive_time{};
   // Frames the kernel dropped because the socket's receive queue was full (SO_RXQ_OVFL), counted
   // from when the socket was opened up to when this frame was queued; wraps modulo 2^32. CanReceiver

@@ -58,6 +58,21 @@ TEST(CanReceiver, RejectsBadConfigAtConstruction) {
               ThrowsMessage<std::invalid_argument>(HasSubstr("frame callback is required")));
 }
 
+TEST(CanReceiver, CoalescingWaitMustBeInRange) {
+  ReceiverConfig c = config_for("vcan0", milliseconds(10), milliseconds(20));
+  EXPECT_EQ(c.coalesce, milliseconds(2));  // the default
+  for (const auto ok : {milliseconds(0), milliseconds(2), kMaxCoalesce}) {
+    c.coalesce = ok;
+    EXPECT_NO_THROW(check_receiver_config(c)) << ok.count();
+  }
+  c.coalesce = kMaxCoalesce + milliseconds(1);
+  EXPECT_THAT([&] { check_receiver_config(c); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("coalescing wait is 101 ms; expected 0 (off) to 100 ms")));
+  c.coalesce = milliseconds(-1);
+  EXPECT_THAT([&] { CanReceiver r(c, ignore_frame); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("coalescing wait is -1 ms")));
+}
+
 TEST(CanReceiver, StateNames) {
   EXPECT_EQ(to_string(LinkState::stopped), "stopped");
   EXPECT_EQ(to_string(LinkState::up), "up");

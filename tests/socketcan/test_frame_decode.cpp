@@ -220,6 +220,55 @@ TEST(DecodeFrame, WrongSizesLengthsAndTruncationAreMalformed) {
   EXPECT_EQ(std::get<RejectReason>(truncated), RejectReason::malformed);
 }
 
+// --- monotonic_receive_time ---------------------------------------------------------------------
+
+using Mono = MonotonicClock::time_point;
+Mono mono_ms(long long ms) { return Mono(std::chrono::milliseconds(ms)); }
+ClockReading reading(RealtimePoint realtime, Mono monotonic) { return {realtime, monotonic}; }
+
+TEST(MonotonicReceiveTime, MovesTheKernelStampOntoTheMonotonicClock) {
+  // Realtime 1 733 000 000.500 s is monotonic 1 000 s: a frame stamped 3.25 ms before that was
+  // received at monotonic 1 000 s - 3.25 ms.
+  const ClockReading now = reading(at(1733000000, 500'000'000), mono_ms(1'000'000));
+  const Mono t = monotonic_receive_time(at(1733000000, 496'750'000), now, mono_ms(990'000));
+  EXPECT_EQ(t, mono_ms(1'000'000) - std::chrono::microseconds(3250));
+}
+
+TEST(MonotonicReceiveTime, FramesOfOneBatchKeepTheirOwnTimes) {
+  const ClockReading now = reading(at(100, 0), mono_ms(50'000));
+  Mono previous = mono_ms(49'000);
+  std::vector<Mono> times;
+  for (int i = 0; i < 8; ++i) {
+    // Stamped 125 µs apart, the last one 100 µs before the batch was read.
+    const RealtimePoint stamp = at(100, 0) - std::chrono::microseconds(100 + 125 * (7 - i));
+    previous = monotonic_receive_time(stamp, now, previous);
+    times.push_back(previous);
+  }
+  for (std::size_t i = 1; i < times.size(); ++i) EXPECT_EQ(times[i] - times[i - 1], std::chrono::microseconds(125));
+  EXPECT_EQ(times.back(), mono_ms(50'000) - std::chrono::microseconds(100));
+}
+
+TEST(MonotonicReceiveTime, WithoutAStampItIsTheRead) {
+  const ClockReading now = reading(at(100, 0), mono_ms(7'000));
+  EXPECT_EQ(monotonic_receive_time(std::nullopt, now, mono_ms(6'000)), mono_ms(7'000));
+}
+
+TEST(MonotonicReceiveTime, NeverAfterTheReadNorBeforeThePreviousFrame) {
+  const ClockReading now = reading(at(100, 0), mono_ms(7'000));
+  // A stamp "after" the read (clock read jitter, or the wall clock stepped back by 2 s since).
+  EXPECT_EQ(monotonic_receive_time(at(100, 1), now, mono_ms(6'000)), mono_ms(7'000));
+  EXPECT_EQ(monotonic_receive_time(at(102, 0), now, mono_ms(6'000)), mono_ms(7'000));
+  // The wall clock stepped forward by an hour after the frame was stamped: the stamp looks an hour
+  // old, but the frame cannot predate the one queued before it.
+  EXPECT_EQ(monotonic_receive_time(at(100, 0) - std::chrono::hours(1), now, mono_ms(6'500)), mono_ms(6'500));
+  // A stamp far outside any clock's range does not overflow (UBSan would say so).
+  EXPECT_EQ(monotonic_receive_time(RealtimePoint::min() + std::chrono::seconds(1), now, mono_ms(6'500)),
+            mono_ms(6'500));
+  EXPECT_EQ(monotonic_receive_time(RealtimePoint::max(), now, mono_ms(6'500)), mono_ms(7'000));
+  // A lower bound after the read (cannot happen on one socket) yields the read, not a later time.
+  EXPECT_EQ(monotonic_receive_time(at(99, 0), now, mono_ms(8'000)), mono_ms(7'000));
+}
+
 TEST(RejectReason, NamesMatchTheStatsCounters) {
   EXPECT_EQ(to_string(RejectReason::malformed), "malformed");
   EXPECT_EQ(to_string(RejectReason::fd_frame), "fd_frame");

@@ -15,7 +15,7 @@ endif()
 # and reaches 16 TiB, so every mapping of the program lies inside it and ASan aborts with "Shadow
 # memory range interleaves with an existing memory mapping"; no ASAN_OPTIONS or guest memory size
 # changes that). In the Sanitize build the vcan programs, and copies built for them of the bridge and
-# of the project libraries it links (plans_io), therefore drop -fsanitize=address and keep UBSan; the
+# of the project libraries it links (plans_io, plans_can), therefore drop -fsanitize=address and keep UBSan; the
 # libraries' native tests keep both.
 set(plans_vcan_lib plans_socketcan)
 set(plans_vcan_no_asan "")
@@ -43,6 +43,7 @@ if(CMAKE_BUILD_TYPE STREQUAL "Sanitize")
     plans_warnings(${lib}_ubsan)
   endfunction()
   plans_vcan_copy(plans_io)
+  plans_vcan_copy(plans_can)
   plans_vcan_copy(plans_socketcan)
   set(plans_vcan_lib plans_socketcan_ubsan)
 endif()

@@ -1,6 +1,9 @@
 // CanReceiver on real vcan interfaces (run by ctest through tests/uml/run-in-uml): delivery and
 // counters, and recovery when the interface goes down, is deleted, or does not exist yet.
 #include "bridges/socketcan/can_receiver.hpp"
+#include "bridges/can/codec.hpp"
+#include "bridges/can/counter.hpp"
+#include "tests/socketcan/plans_traffic.hpp"
 #include "tests/socketcan/receiver_log.hpp"
 #include "tests/socketcan/vcan_support.hpp"
 
@@ -15,6 +18,7 @@
 #include <functional>
 #include <mutex>
 #include <thread>
+#include <vector>
 
 namespace plans::socketcan {
 namespace {
@@ -281,6 +285,88 @@ TEST(VcanReceiver, StopsPromptlyWhileUpAndCanRunAgain) {
   ASSERT_TRUE(frames.wait(frames_at_least(1), kWait));
   r.stop();
   EXPECT_EQ(r.stats().connects, 2u);
+}
+
+TEST(VcanReceiver, FramesArrivingWhileItWaitsAreReadTogetherWithTheirOwnTimes) {
+  FrameLog frames;
+  StatusLog status;
+  ReceiverConfig c = config_for("vcan0");
+  c.coalesce = milliseconds(100);
+  CanReceiver r(c, std::ref(frames), std::ref(status));
+  r.start();
+  ASSERT_TRUE(status.wait(reached(LinkState::up), kWait));
+  RawSender tx("vcan0");
+  tx.send(0x300, {1});
+  ASSERT_TRUE(frames.wait(frames_at_least(1), kWait));
+  // Within the wait that follows the first frame's read: read together at its end.
+  tx.send(0x300, {2});
+  std::this_thread::sleep_for(milliseconds(5));
+  tx.send(0x300, {3});
+  ASSERT_TRUE(frames.wait(frames_at_least(3), kWait));
+  r.stop();
+  const auto e = frames.entries();
+  ASSERT_EQ(e.size(), 3u);
+  // The first frame after a quiet spell is delivered at once...
+  EXPECT_LT(e[0].when - e[0].value.receive_time, milliseconds(50));
+  // ... the next two when the wait is over, together ...
+  EXPECT_GE(e[1].when - e[0].when, milliseconds(90));
+  EXPECT_LT(e[2].when - e[1].when, milliseconds(5));
+  // ... but with the times the kernel received them, not when they were read.
+  EXPECT_LT(e[1].when - e[1].value.receive_time, e[1].when - e[0].when);
+  EXPECT_GE(e[2].value.receive_time - e[1].value.receive_time, milliseconds(4));
+}
+
+TEST(VcanReceiver, AFloodOfValidTrafficArrivesIntactInOrderAndInStep) {
+  // The traffic of bench/can_flood, sent in sendmmsg() bursts of 64 the way it sends them: the
+  // receiver reads them in recvmmsg() batches, and every frame must still be there, in order,
+  // decodable, with its rolling counter in step and its own receive time.
+  testing::PlansTraffic traffic;
+  const can::Layout layout;
+  std::mutex mutex;
+  std::size_t delivered = 0, bad = 0, out_of_step = 0, backwards = 0;
+  MonotonicClock::time_point last{};
+  can::CounterChecker counters;
+  std::condition_variable cv;
+  std::vector<FilterId> ids;
+  for (std::uint32_t i = 0; i < 6; ++i) ids.push_back({0x300 + i});
+  StatusLog status;
+  CanReceiver r(config_for("vcan0", ids),
+                [&](const ReceivedFrame& f) {
+                  const std::lock_guard lock(mutex);
+                  const can::DecodeResult d = can::decode(layout, f.frame);
+                  if (!d.ok()) {
+                    ++bad;
+                  } else if (counters.check(f.frame.id, can::counter_of(d.message())).status != can::CounterStatus::ok) {
+                    ++out_of_step;
+                  }
+                  if (f.receive_time < last) ++backwards;
+                  last = f.receive_time;
+                  ++delivered;
+                  cv.notify_all();
+                },
+                std::ref(status));
+  r.start();
+  ASSERT_TRUE(status.wait(reached(LinkState::up), kWait));
+  RawSender tx("vcan0");
+  constexpr std::size_t kBursts = 100, kBurst = 64;
+  std::vector<can::RawFrame> burst;
+  for (std::size_t b = 0; b < kBursts; ++b) {
+    burst.clear();
+    for (std::size_t i = 0; i < kBurst; ++i) burst.push_back(traffic.next().frame);
+    tx.send_many(burst);
+    // Paced by the receiver, so that the socket's queue (a few hundred frames) never overflows.
+    std::unique_lock lock(mutex);
+    ASSERT_TRUE(cv.wait_for(lock, kWait, [&] { return delivered + r.stats().drops >= (b + 1) * kBurst; }));
+  }
+  r.stop();
+  const ReceiverStats s = r.stats();
+  EXPECT_EQ(s.drops, 0u);
+  EXPECT_EQ(s.frames, kBursts * kBurst);
+  EXPECT_EQ(delivered, kBursts * kBurst);
+  EXPECT_EQ(bad, 0u);
+  EXPECT_EQ(out_of_step, 0u);
+  EXPECT_EQ(backwards, 0u);
+  EXPECT_EQ(s.rejected(), 0u);
 }
 
 }  // namespace

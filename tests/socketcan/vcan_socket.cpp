@@ -9,6 +9,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 namespace plans::socketcan {
@@ -219,6 +220,128 @@ TEST(VcanSocket, ADeletedInterfaceIsReportedAsGone) {
     EXPECT_TRUE(e.code().value() == ENODEV || e.code().value() == ENETDOWN) << e.what();
     EXPECT_THAT(e.what(), HasSubstr("'vcan5'"));
   }
+}
+
+// --- receive_batch(): recvmmsg ---------------------------------------------------------------------
+
+std::vector<ReceivedFrame> frames_of(std::span<const Receipt> batch) {
+  std::vector<ReceivedFrame> out;
+  for (const Receipt& r : batch) {
+    if (const auto* f = std::get_if<ReceivedFrame>(&r)) {
+      out.push_back(*f);
+    } else {
+      ADD_FAILURE() << "expected only frames in the batch";
+    }
+  }
+  return out;
+}
+
+TEST(VcanSocket, ABatchReadsWhatIsQueuedInOrderEachFrameWithItsOwnTimes) {
+  CanSocket rx(SocketConfig{"vcan0", {}, 0});
+  RawSender tx("vcan0");
+  constexpr std::size_t kSent = 2 * kReceiveBatchFrames + 22;
+  std::vector<can::RawFrame> sent;
+  for (std::size_t i = 0; i < kSent; ++i)
+    sent.push_back(raw(0x300 + static_cast<std::uint32_t>(i % 6), {static_cast<std::uint8_t>(i), 0, 0, 0, 0, 0, 0,
+                                                                    static_cast<std::uint8_t>(i >> 8)}));
+  const MonotonicClock::time_point before = MonotonicClock::now();
+  tx.send_many(sent);
+  ASSERT_TRUE(rx.wait_readable(milliseconds(1000)));
+
+  std::vector<ReceivedFrame> got;
+  std::vector<std::size_t> sizes;
+  for (;;) {
+    const std::span<const Receipt> batch = rx.receive_batch();
+    const MonotonicClock::time_point read = MonotonicClock::now();
+    if (batch.empty()) break;
+    sizes.push_back(batch.size());
+    for (const ReceivedFrame& f : frames_of(batch)) {
+      EXPECT_LE(f.receive_time, read) << "received after the call that returned it";
+      got.push_back(f);
+    }
+  }
+  EXPECT_EQ(sizes, (std::vector<std::size_t>{kReceiveBatchFrames, kReceiveBatchFrames, 22}));
+  ASSERT_EQ(got.size(), kSent);
+  for (std::size_t i = 0; i < kSent; ++i) {
+    EXPECT_EQ(show(got[i].frame), show(sent[i])) << i;
+    ASSERT_TRUE(got[i].kernel_time.has_value()) << i;
+    EXPECT_EQ(got[i].drops_total, 0u);
+    EXPECT_GE(got[i].receive_time, before);
+    if (i > 0) {
+      EXPECT_GE(got[i].receive_time, got[i - 1].receive_time) << i;
+      EXPECT_GE(*got[i].kernel_time, *got[i - 1].kernel_time) << i;
+    }
+  }
+  // Frames read by one call keep the spacing of their kernel stamps: the receive times of the
+  // first batch span what its stamps span, not one instant.
+  const auto stamps = *got[kReceiveBatchFrames - 1].kernel_time - *got[0].kernel_time;
+  const auto times = got[kReceiveBatchFrames - 1].receive_time - got[0].receive_time;
+  EXPECT_GT(stamps.count(), 0);
+  EXPECT_EQ(times, stamps);
+  EXPECT_TRUE(rx.receive_batch().empty());
+}
+
+TEST(VcanSocket, ABatchCarriesRejectedDatagramsInPlace) {
+  CanSocket rx(SocketConfig{"vcan0", {{0x300}}, 0});
+  RawSender tx("vcan0");
+  tx.send(0x300, {1});
+  tx.send_fd(0x300, 12);
+  tx.send(0x300, {2});
+  tx.send_len(CAN_ERR_FLAG | CAN_ERR_CRTL, CAN_ERR_DLC);
+  tx.send(0x300, {3});
+  ASSERT_TRUE(rx.wait_readable(milliseconds(1000)));
+  const std::span<const Receipt> b = rx.receive_batch();
+  ASSERT_EQ(b.size(), 5u);
+  EXPECT_EQ(show(std::get<ReceivedFrame>(b[0]).frame), show(raw(0x300, {1})));
+  EXPECT_EQ(std::get<Rejected>(b[1]).reason, RejectReason::fd_frame);
+  EXPECT_EQ(show(std::get<ReceivedFrame>(b[2]).frame), show(raw(0x300, {2})));
+  EXPECT_EQ(std::get<Rejected>(b[3]).reason, RejectReason::error_frame);
+  EXPECT_EQ(show(std::get<ReceivedFrame>(b[4]).frame), show(raw(0x300, {3})));
+}
+
+TEST(VcanSocket, ABatchAfterAnOverflowCarriesTheDropCount) {
+  CanSocket rx(SocketConfig{"vcan0", {{0x300}}, 1});
+  RawSender tx("vcan0");
+  constexpr int kFlood = 300;
+  std::vector<can::RawFrame> flood;
+  for (int i = 0; i < kFlood; ++i)
+    flood.push_back(raw(0x300, {static_cast<std::uint8_t>(i & 0xFF), static_cast<std::uint8_t>(i >> 8)}));
+  tx.send_many(flood);
+  std::size_t received = 0;
+  for (std::span<const Receipt> b = rx.receive_batch(); !b.empty(); b = rx.receive_batch()) {
+    for (const ReceivedFrame& f : frames_of(b)) EXPECT_EQ(f.drops_total, 0u) << "queued before the overflow";
+    received += b.size();
+  }
+  ASSERT_GT(received, 0u);
+  ASSERT_LT(received, static_cast<std::size_t>(kFlood)) << "the queue did not overflow";
+  tx.send_len(0x300, 2, 0xFF, 0xFF);
+  ASSERT_TRUE(rx.wait_readable(milliseconds(1000)));
+  const std::vector<ReceivedFrame> after = frames_of(rx.receive_batch());
+  ASSERT_EQ(after.size(), 1u);
+  EXPECT_EQ(after[0].frame.data[0], 0xFF);
+  EXPECT_EQ(after[0].drops_total, static_cast<std::uint32_t>(kFlood - static_cast<int>(received)));
+  EXPECT_EQ(rx.drops_total(), after[0].drops_total);
+}
+
+TEST(VcanSocket, ABatchReportsALinkGoingDownOnceThenWhatWasQueued) {
+  CanSocket rx(SocketConfig{"vcan1", {}, 0});
+  RawSender tx("vcan1");
+  tx.send_many(std::vector<can::RawFrame>{raw(0x305, {1}), raw(0x305, {2}), raw(0x305, {3})});
+  ASSERT_EQ(sh("ip link set vcan1 down"), 0);
+  ASSERT_TRUE(rx.wait_readable(milliseconds(1000)));
+  try {
+    (void)rx.receive_batch();
+    ADD_FAILURE() << "no error after the link went down";
+  } catch (const SocketError& e) {
+    EXPECT_EQ(e.code().value(), ENETDOWN);
+    EXPECT_EQ(e.step(), SocketStep::receive);
+    EXPECT_THAT(e.what(), HasSubstr("'vcan1': the interface went down"));
+  }
+  const std::vector<ReceivedFrame> queued = frames_of(rx.receive_batch());
+  ASSERT_EQ(queued.size(), 3u);
+  for (std::uint8_t i = 0; i < 3; ++i) EXPECT_EQ(show(queued[i].frame), show(raw(0x305, {static_cast<std::uint8_t>(i + 1)})));
+  EXPECT_TRUE(rx.receive_batch().empty());
+  ASSERT_EQ(sh("ip link set vcan1 up"), 0);
 }
 
 }  // namespace

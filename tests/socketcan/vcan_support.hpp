@@ -10,18 +10,21 @@
 #include <linux/can/raw.h>
 #include <net/if.h>
 #include <sys/socket.h>
+#include <sys/uio.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <initializer_list>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <system_error>
@@ -95,6 +98,30 @@ class RawSender {
     f.data[0] = byte0;
     f.data[1] = byte1;
     write_all(&f, sizeof f);
+  }
+  // Classic frames in sendmmsg() batches of up to 64, the way bench/can_flood sends them.
+  void send_many(std::span<const can::RawFrame> frames) {
+    constexpr std::size_t kBatch = 64;
+    std::array<can_frame, kBatch> k{};
+    std::array<iovec, kBatch> iovs{};
+    std::array<mmsghdr, kBatch> messages{};
+    for (std::size_t done = 0; done < frames.size();) {
+      const std::size_t n = std::min(kBatch, frames.size() - done);
+      for (std::size_t i = 0; i < n; ++i) {
+        const can::RawFrame& f = frames[done + i];
+        k[i] = can_frame{};
+        k[i].can_id = f.id | (f.extended ? CAN_EFF_FLAG : 0u) | (f.rtr ? CAN_RTR_FLAG : 0u);
+        k[i].len = f.len;
+        std::copy(f.data.begin(), f.data.end(), k[i].data);
+        iovs[i] = {&k[i], sizeof k[i]};
+        messages[i] = mmsghdr{};
+        messages[i].msg_hdr.msg_iov = &iovs[i];
+        messages[i].msg_hdr.msg_iovlen = 1;
+      }
+      const int sent = ::sendmmsg(fd_, messages.data(), static_cast<unsigned>(n), 0);
+      if (sent <= 0) throw std::system_error(errno, std::generic_category(), "sender sendmmsg");
+      done += static_cast<std::size_t>(sent);
+    }
   }
   void send_fd(canid_t id, std::uint8_t len) {
     canfd_frame f{};
