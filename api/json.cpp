@@ -110,6 +110,11 @@ Json health_json(const bus::Snapshot& s) {
         {"errors", h.errors}};
   }
   j["sensors"] = std::move(sensors);
+  auto link = [](const bus::LinkHealth& l) {
+    return Json{{"state", l.state}, {"connects", l.connects}, {"losses", l.losses},
+                {"kernel_drops", l.kernel_drops}, {"write_drops", l.write_drops}};
+  };
+  j["links"] = {{"can", link(s.links.can)}, {"receiver", link(s.links.receiver)}};
   j["bus"] = {{"delivered", s.bus.delivered},
               {"overflow", s.bus.overflow},
               {"reordered", s.bus.reordered},

@@ -42,6 +42,27 @@ struct BusStats {
   std::uint64_t late = 0;          // arrived after the window: rejected
 };
 
+// The bridges' own view of their links (live only; "off" when not configured or in a replay).
+struct LinkHealth {
+  std::string state = "off";       // CAN: "up", "down", "opening"; receiver: "connected", "disconnected", "reopening"
+  std::uint64_t connects = 0;      // successful opens, the first included
+  std::uint64_t losses = 0;        // the link went away (interface down or gone, device unplugged)
+  std::uint64_t kernel_drops = 0;  // CAN: frames the kernel dropped, its socket queue full (SO_RXQ_OVFL)
+  std::uint64_t write_drops = 0;   // receiver: aiding lines not written (queue full, cut off by a loss)
+};
+struct Links {
+  LinkHealth can, receiver;
+};
+
+// What the filter is told from outside it (the live daemon's main loop, once a second): storage's
+// health and the links'. Its problems count towards the snapshot's health at `health`.
+struct External {
+  Health health = Health::ok;
+  std::vector<std::string> problems;
+  std::string storage = "off";  // "ok", "off", or the storage fault
+  Links links;
+};
+
 struct Snapshot {
   std::optional<UtcTime> time;  // UTC of the solution
   double bus_time_s = 0;        // the filter's clock (monotonic, or the replay's virtual clock)
@@ -59,6 +80,7 @@ struct Snapshot {
   BusStats bus;
   std::string start;    // how the filter started: "resumed …" or "cold start: <why>"
   std::string storage;  // "ok", "off", or the storage fault
+  Links links;
 };
 
 // The state names in x's order (digest §7), as the API lists them.

@@ -297,7 +297,7 @@ bus::Health FilterCore::assess(std::vector<std::string>& problems) const {
     if (static_cast<int>(to) > static_cast<int>(h)) h = to;
     problems.push_back(std::move(why));
   };
-  for (const auto& p : external_problems_) worse(external_health_, p);
+  for (const auto& p : external_.problems) worse(external_.health, p);
   if (!nav_) {
     worse(bus::Health::fault, config_.start || config_.resume ? "waiting for the odometer"
                                                               : "no start position: waiting for a fix");
@@ -321,7 +321,8 @@ std::shared_ptr<const bus::Snapshot> FilterCore::snapshot() const {
   s->health = assess(s->problems);
   s->bus = bus_stats_;
   s->start = config_.start_note;
-  s->storage = storage_;
+  s->storage = external_.storage;
+  s->links = external_.links;
   for (int i = 0; i < bus::kSensorIds; ++i) {
     const auto& h = health_[static_cast<std::size_t>(i)];
     auto& o = s->sensors[static_cast<std::size_t>(i)];

@@ -88,10 +88,8 @@ class FilterCore {
   void set_event_sink(EventSink sink) { on_event_ = std::move(sink); }
   // The state now, to the sink (at shutdown).
   void emit_state();
-  // Health from outside the filter (storage): worst level and its problem lines.
-  void set_external(bus::Health health, std::vector<std::string> problems, std::string storage) {
-    external_health_ = health, external_problems_ = std::move(problems), storage_ = std::move(storage);
-  }
+  // Health from outside the filter (storage's, and the links' counters for the snapshot).
+  void set_external(bus::External e) { external_ = std::move(e); }
   // Live only: UTC = bus time + offset until the receiver gives UTC (the system clock's idea).
   void set_utc_fallback(std::chrono::microseconds utc_minus_bus) { utc_fallback_ = utc_minus_bus; }
 
@@ -135,9 +133,7 @@ class FilterCore {
   long dg_resets_ = 0;
   std::array<bool, nav::kSensors> silent_{};
   std::array<bool, bus::kSensorIds> flagged_{};
-  bus::Health external_health_ = bus::Health::ok;
-  std::vector<std::string> external_problems_;
-  std::string storage_ = "off";
+  bus::External external_;
   double last_state_s_ = -1e18;
   std::optional<nav::LateFixNavigator> nav_;
   std::array<Health, bus::kSensorIds> health_{};

@@ -34,9 +34,9 @@ void FilterThread::stop() {
   if (thread_.joinable()) thread_.join();
 }
 
-void FilterThread::set_external(bus::Health health, std::vector<std::string> problems, std::string storage) {
+void FilterThread::set_external(bus::External e) {
   std::lock_guard lock(external_mutex_);
-  external_.emplace(health, std::move(problems), std::move(storage));
+  external_ = std::move(e);
 }
 
 void FilterThread::run(std::stop_token stop) {
@@ -53,7 +53,7 @@ void FilterThread::run(std::stop_token stop) {
     {
       std::lock_guard lock(external_mutex_);
       if (external_) {
-        core_.set_external(std::get<0>(*external_), std::move(std::get<1>(*external_)), std::move(std::get<2>(*external_)));
+        core_.set_external(std::move(*external_));
         external_.reset();
       }
     }

@@ -32,8 +32,8 @@ class FilterThread {
   // Before start(): where every fix's outcome and the filter's events go (on the filter thread).
   void set_fix_sink(FilterCore::FixSink sink) { core_.set_fix_sink(std::move(sink)); }
   void set_event_sink(FilterCore::EventSink sink) { core_.set_event_sink(std::move(sink)); }
-  // Any thread: health from outside the filter (storage), taken by the filter at its next round.
-  void set_external(bus::Health health, std::vector<std::string> problems, std::string storage);
+  // Any thread: health from outside the filter (storage, links), taken by the filter at its next round.
+  void set_external(bus::External e);
   // Producers push here (any thread). Never blocks; a full queue counts the drop.
   bus::MeasurementQueue& queue() { return queue_; }
   void start();
@@ -52,7 +52,7 @@ class FilterThread {
   std::uint64_t delivered_ = 0;
   std::shared_ptr<const bus::Snapshot> final_;
   std::mutex external_mutex_;
-  std::optional<std::tuple<bus::Health, std::vector<std::string>, std::string>> external_;
+  std::optional<bus::External> external_;
   std::jthread thread_;
 };
 

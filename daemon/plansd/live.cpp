@@ -232,7 +232,17 @@ int run_live(const config::DaemonConfig& c, daemon::Logger& log, const Reload& r
     }
     {
       auto [health, problems, state] = storage.health(log);
-      filter.set_external(health, std::move(problems), std::move(state));
+      bus::External e{health, std::move(problems), std::move(state), {}};
+      if (can) {
+        const auto st = can->stats();
+        e.links.can = {std::string(socketcan::to_string(can->status().state)), st.connects, st.losses, st.drops, 0};
+      }
+      if (receiver) {
+        const auto st = receiver->stats();
+        e.links.receiver = {std::string(serial::to_string(receiver->state())), st.connects,
+                            st.read_errors + st.write_errors, 0, st.write_drops};
+      }
+      filter.set_external(std::move(e));
     }
     notifier.watchdog();
     if (std::chrono::steady_clock::now() - last_status >= std::chrono::seconds(10)) {

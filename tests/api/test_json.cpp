@@ -192,6 +192,18 @@ TEST(HealthJson, SensorsInContractNamesAndAdditions) {
   EXPECT_EQ(j["dg_resets"], 7);
 }
 
+TEST(HealthJson, TheLinksCountersAreShown) {
+  auto s = sample_snapshot(65.0, 25.0);
+  s.links.can = {"up", 2, 1, 37, 0};
+  const auto j = health_json(s);
+  EXPECT_EQ(j["links"]["can"]["state"], "up");
+  EXPECT_EQ(j["links"]["can"]["connects"], 2);
+  EXPECT_EQ(j["links"]["can"]["losses"], 1);
+  EXPECT_EQ(j["links"]["can"]["kernel_drops"], 37);
+  EXPECT_EQ(j["links"]["receiver"]["state"], "off");  // not configured
+  EXPECT_EQ(j["links"]["receiver"]["write_drops"], 0);
+}
+
 TEST(HealthJson, StatusNames) {
   auto s = sample_snapshot(65.0, 25.0);
   s.health = bus::Health::ok;

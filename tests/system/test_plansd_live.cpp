@@ -160,6 +160,13 @@ TEST(PlansdLive, ServesTheReceiversFixesSurvivesUnpluggingAndStopsGracefully) {
     return j["sensors"]["receiver"]["last_age_s"].is_number() &&
            j["sensors"]["receiver"]["last_age_s"].template get<double>() < 2.0;  // heard again
   })) << d.log();
+  // The link's own view: connected again, after one loss.
+  h = get_json(port, "/api/v1/health");
+  ASSERT_TRUE(h);
+  EXPECT_EQ((*h)["links"]["receiver"]["state"], "connected") << h->dump();
+  EXPECT_EQ((*h)["links"]["receiver"]["connects"], 2) << h->dump();
+  EXPECT_GE((*h)["links"]["receiver"]["losses"].get<int>(), 1) << h->dump();
+  EXPECT_EQ((*h)["links"]["can"]["state"], "off") << h->dump();
 
   // Errors are JSON with a 4xx.
   int status = 0;

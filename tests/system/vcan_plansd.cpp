@@ -178,6 +178,12 @@ TEST(PlansdOnVcan, NavigatesFromRealFramesThroughCorruptionAFloodAndAWallClockJu
   EXPECT_NEAR(s["odometer"]["rate_hz"].get<double>(), 4.0, 0.5);
   EXPECT_LT(s["odometer"]["last_age_s"].get<double>(), 1.0);
   EXPECT_GT(s["receiver"]["frames"].get<int>(), static_cast<int>(kSeconds - 10));
+  // The CAN link's own view: up, opened once, and the kernel's drop counter is reported.
+  const auto& can = (*health)["links"]["can"];
+  EXPECT_EQ(can["state"], "up") << can.dump();
+  EXPECT_EQ(can["connects"], 1) << can.dump();
+  EXPECT_TRUE(can["kernel_drops"].is_number_unsigned()) << can.dump();
+  EXPECT_EQ((*health)["links"]["receiver"]["state"], "connected");
   // The GNSS fixes were fused, and the last velocity agreed with the DR's: the live timing is right
   // (the first velocity, 0.25 s after the start, meets a DR that has no speed yet and is gated out,
   // as it is in a replay of the same session).
