@@ -9,6 +9,10 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Debug, Release, RelWithDebInfo or Sanitize" FORCE)
 endif()
+# Release at -O2, as RelWithDebInfo: at -O3 GCC 12 warns falsely inside libstdc++ (-Wrestrict on
+# string concatenation, GCC bug 105329; -Wnull-dereference through std::variant), which -Werror
+# would make errors. The figures in bench/ are measured at -O2.
+string(REPLACE "-O3" "-O2" CMAKE_CXX_FLAGS_RELEASE "${CMAKE_CXX_FLAGS_RELEASE}")
 
 include(GNUInstallDirs)
 include(cmake/warnings.cmake)
