@@ -10,6 +10,7 @@ MeasurementQueue::MeasurementQueue(std::size_t capacity) : capacity_(capacity) {
 }
 
 bool MeasurementQueue::push(Measurement m) {
+  bool was_empty = false;
   {
     std::lock_guard lock(mutex_);
     if (closed_) return false;
@@ -17,17 +18,25 @@ bool MeasurementQueue::push(Measurement m) {
       ++overflow_;
       return false;
     }
+    was_empty = items_.empty();
     items_.push_back(std::move(m));
   }
-  ready_.notify_one();
+  // The consumer only waits on an empty queue: waking it once, when it stops being empty, is
+  // enough, and saves a system call per measurement on a busy bus.
+  if (was_empty) ready_.notify_one();
   return true;
 }
 
 bool MeasurementQueue::pop_all(std::vector<Measurement>& out, std::chrono::milliseconds timeout) {
   std::unique_lock lock(mutex_);
   ready_.wait_for(lock, timeout, [&] { return !items_.empty() || closed_; });
-  for (auto& m : items_) out.push_back(std::move(m));
-  items_.clear();
+  if (out.empty()) {
+    // The two buffers trade places: in steady state neither side allocates.
+    std::swap(out, items_);
+  } else {
+    for (auto& m : items_) out.push_back(std::move(m));
+    items_.clear();
+  }
   return !closed_;
 }
 

@@ -5,7 +5,6 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
-#include <deque>
 #include <mutex>
 #include <queue>
 #include <vector>
@@ -31,7 +30,7 @@ class MeasurementQueue {
   const std::size_t capacity_;
   mutable std::mutex mutex_;
   std::condition_variable ready_;
-  std::deque<Measurement> items_;
+  std::vector<Measurement> items_;  // a vector, swapped with the consumer's: no allocation per push
   std::uint64_t overflow_ = 0;
   bool closed_ = false;
 };
