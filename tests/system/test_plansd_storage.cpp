@@ -11,21 +11,17 @@
 namespace plans::system_test {
 namespace {
 
-// The receiver's clock is the system's (the resume decision compares the snapshot's UTC with it).
-nmea::Date today() {
-  const auto days = std::chrono::floor<std::chrono::days>(std::chrono::system_clock::now());
-  const std::chrono::year_month_day ymd{days};
-  return {static_cast<int>(ymd.year()), static_cast<int>(static_cast<unsigned>(ymd.month())),
-          static_cast<int>(static_cast<unsigned>(ymd.day()))};
-}
-double seconds_of_day_now() {
-  const auto now = std::chrono::system_clock::now();
-  return std::chrono::duration<double>(now - std::chrono::floor<std::chrono::days>(now)).count();
-}
-
-std::string fix_cycle(double tod) {
+// One receiver cycle (ZDA + GGA) for UTC `at`: the date and time of day both from it, so a run
+// across midnight gives the next day's date with the time of day starting again from 0.
+using Utc = std::chrono::sys_time<std::chrono::milliseconds>;
+std::string fix_cycle(Utc at) {
+  const auto day = std::chrono::floor<std::chrono::days>(at);
+  const std::chrono::year_month_day ymd{day};
+  const double tod = std::chrono::duration<double>(at - day).count();
   nmea::Zda z;
-  z.time_of_day_s = tod, z.date = today();
+  z.time_of_day_s = tod;
+  z.date = {static_cast<int>(ymd.year()), static_cast<int>(static_cast<unsigned>(ymd.month())),
+            static_cast<int>(static_cast<unsigned>(ymd.day()))};
   nmea::Gga g;
   g.time_of_day_s = tod, g.lat_deg = 74.7, g.lon_deg = -95.0, g.fix_quality = 1, g.satellites = 9, g.hdop = 1.0;
   g.alt_msl_m = 70.0, g.geoid_sep_m = 0.0;
@@ -54,8 +50,8 @@ TEST(PlansdStorage, SurvivesTwentySigkillsAndResumesFromTheLastSnapshot) {
                                       "\"\nsnapshot_interval_s = 1.0\n");
   std::mt19937 rng(2026);
   std::uniform_int_distribution<int> kill_after_ms(2000, 4000);
-  double tod = std::floor(seconds_of_day_now());
-  ASSERT_LT(tod, 86400 - 600) << "too close to midnight for this test's clock";
+  // The receiver's clock is the system's (the resume decision compares the snapshot's UTC with it).
+  Utc receiver = std::chrono::floor<std::chrono::seconds>(std::chrono::system_clock::now());
   std::optional<nlohmann::json> before;  // the position the last run reported before its kill
   for (int run_no = 0; run_no < 20; ++run_no) {
     Plansd d(PLANSD, {"--config", (dir / "plansd.toml").string()});
@@ -65,9 +61,9 @@ TEST(PlansdStorage, SurvivesTwentySigkillsAndResumesFromTheLastSnapshot) {
     const auto kill_at = start + std::chrono::milliseconds(kill_after_ms(rng));
     bool checked_resume = run_no == 0;
     while (std::chrono::steady_clock::now() < kill_at) {
-      const auto c = fix_cycle(tod);
+      const auto c = fix_cycle(receiver);
       (void)!::write(master, c.data(), c.size());
-      tod += 0.25;  // the receiver's clock runs with the system's
+      receiver += std::chrono::milliseconds(250);  // the receiver's clock runs with the system's
       char drain[4096];
       while (::read(master, drain, sizeof drain) > 0) {
       }
@@ -88,13 +84,13 @@ TEST(PlansdStorage, SurvivesTwentySigkillsAndResumesFromTheLastSnapshot) {
     }
     EXPECT_TRUE(checked_resume) << "run " << run_no << " did not report a resume: " << d.log();
     before = get_json(port, "/api/v1/position");
-    const double kill_tod = tod;
+    const auto kill_us = std::chrono::duration_cast<std::chrono::microseconds>(receiver.time_since_epoch()).count();
     ASSERT_EQ(d.stop(SIGKILL), -1);  // killed, no clean exit
     EXPECT_EQ(sql(db, "PRAGMA integrity_check;"), "ok") << "run " << run_no;
     // What the kill can cost: the rows of the last sync interval (1 s), plus the latency before a row
     // exists (the 0.5 s reorder window and up to one 1 s track interval), plus the cycle not yet sent.
-    const double last_row_tod = std::stod(sql(db, "SELECT (max(time_us) % 86400000000) / 1e6 FROM track;"));
-    EXPECT_LT(kill_tod - last_row_tod, 1.0 + 0.5 + 1.0 + 0.25 + 0.25) << "run " << run_no;
+    const auto last_row_us = std::stoll(sql(db, "SELECT max(time_us) FROM track;"));
+    EXPECT_LT(static_cast<double>(kill_us - last_row_us) / 1e6, 1.0 + 0.5 + 1.0 + 0.25 + 0.25) << "run " << run_no;
     // No gap inside this run's rows longer than the sync interval plus a track interval.
     const auto gap = sql(db, "SELECT coalesce(max(d), 0) FROM (SELECT time_us - lag(time_us) OVER (ORDER BY time_us) AS d "
                              "FROM track WHERE time_us > (SELECT max(time_us) FROM track) - 1500000);");
