@@ -10,34 +10,16 @@
 #include <string>
 #include <vector>
 
+#include "run_plansctl.hpp"
+
 namespace {
 
-struct Result {
-  int status = -1;
-  std::string out, err;
-};
+using plans::tools_test::Result;
 
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+
 
 Result run(const std::vector<std::string>& args, const std::string& env = "") {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("plansctl-test-" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  std::string cmd = env + " '" PLANSCTL "'";
-  for (const auto& a : args) cmd += " '" + a + "'";
-  cmd += " >'" + (dir / "out").string() + "' 2>'" + (dir / "err").string() + "' </dev/null";
-  const int rc = std::system(cmd.c_str());
-  Result r;
-  r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-  r.out = slurp(dir / "out");
-  r.err = slurp(dir / "err");
-  std::filesystem::remove_all(dir);
-  return r;
+  return plans::tools_test::run_plansctl(args, env);
 }
 
 nlohmann::json json_of(const Result& r) {

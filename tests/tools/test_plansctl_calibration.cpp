@@ -17,6 +17,7 @@
 #include "storage/sqlite.hpp"
 #include "storage/writer.hpp"
 #include "tests/storage/fixtures.hpp"
+#include "run_plansctl.hpp"
 
 namespace {
 
@@ -26,25 +27,12 @@ using namespace std::chrono_literals;
 using nlohmann::json;
 using storage::CalibrationKind;
 using storage::test::TempDir;
+using plans::tools_test::Result;
 
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
-struct Result {
-  int status = -1;
-  std::string out, err;
-};
 
-Result run(const TempDir& dir, const std::vector<std::string>& args) {
-  std::string cmd = "'" PLANSCTL "'";
-  for (const auto& a : args) cmd += " '" + a + "'";
-  cmd += " >'" + (dir / "out").string() + "' 2>'" + (dir / "err").string() + "' </dev/null";
-  const int rc = std::system(cmd.c_str());
-  Result r;
-  r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-  r.out = storage::test::read_file(dir / "out");
-  r.err = storage::test::read_file(dir / "err");
-  return r;
-}
+Result run(const std::vector<std::string>& args) { return plans::tools_test::run_plansctl(args); }
 
 bool has(const std::string& haystack, const std::string& needle) {
   return haystack.find(needle) != std::string::npos;
@@ -55,8 +43,8 @@ std::vector<std::string> add(const fs::path& db, std::vector<std::string> args) 
   return args;
 }
 
-json list_json(const TempDir& dir, const fs::path& db) {
-  const Result r = run(dir, {"calibration", "list", "--db", db.string(), "--json"});
+json list_json(const fs::path& db) {
+  const Result r = run({"calibration", "list", "--db", db.string(), "--json"});
   EXPECT_EQ(r.status, 0) << r.err;
   return json::parse(r.out);
 }
@@ -68,15 +56,15 @@ std::vector<storage::EventRow> events(const fs::path& db) {
 TEST(PlansctlCalibration, AddThenListRoundTripsEveryKindInTheRowsUnits) {
   TempDir dir;
   const auto db = dir / "plans.db";
-  Result r = run(dir, add(db, {"--kind", "odometer_scale", "--metres-per-pulse", "0.2101", "--method",
+  Result r = run(add(db, {"--kind", "odometer_scale", "--metres-per-pulse", "0.2101", "--method",
                                "survey drive", "--obtained", "2026-01-02T03:04:05Z"}));
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_TRUE(has(r.out, "created")) << r.out;  // a missing database is created
   EXPECT_TRUE(has(r.out, "added odometer_scale 0.2101 m/pulse")) << r.out;
-  r = run(dir, add(db, {"--kind", "gyro_misalignment", "--deg", "-0.35", "--obtained", "2026-01-03"}));
+  r = run(add(db, {"--kind", "gyro_misalignment", "--deg", "-0.35", "--obtained", "2026-01-03"}));
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_FALSE(has(r.out, "created")) << r.out;
-  r = run(dir, add(db, {"--kind", "magnetic", "--c0-deg", "0.5", "--a1-deg", "1.25", "--b1-deg", "-0.75",
+  r = run(add(db, {"--kind", "magnetic", "--c0-deg", "0.5", "--a1-deg", "1.25", "--b1-deg", "-0.75",
                         "--a2-deg", "0.125", "--b2-deg", "-0.0625", "--declination-deg", "-13.5", "--method",
                         "calibration circle", "--obtained", "2026-01-04T12:00:00.25+02:00"}));
   ASSERT_EQ(r.status, 0) << r.err;
@@ -101,7 +89,7 @@ TEST(PlansctlCalibration, AddThenListRoundTripsEveryKindInTheRowsUnits) {
   for (std::size_t i = 0; i < mag_deg.size(); ++i) EXPECT_DOUBLE_EQ(mag->values[i], mag_deg[i] * kDeg) << i;
   EXPECT_EQ(storage::iso8601(mag->obtained), "2026-01-04T10:00:00.250000Z");
 
-  const json j = list_json(dir, db);
+  const json j = list_json(db);
   EXPECT_EQ(j["database"], db.string());
   ASSERT_EQ(j["history"].size(), 3u);
   // Newest obtained first.
@@ -135,7 +123,7 @@ TEST(PlansctlCalibration, ObtainedDefaultsToNow) {
   TempDir dir;
   const auto db = dir / "plans.db";
   const auto before = std::chrono::floor<std::chrono::seconds>(std::chrono::system_clock::now());
-  const Result r = run(dir, add(db, {"--kind", "gyro_misalignment", "--deg", "1"}));
+  const Result r = run(add(db, {"--kind", "gyro_misalignment", "--deg", "1"}));
   const auto after = std::chrono::system_clock::now();
   ASSERT_EQ(r.status, 0) << r.err;
   const auto row = storage::Reader(db).latest_calibration(CalibrationKind::gyro_misalignment);
@@ -153,7 +141,7 @@ TEST(PlansctlCalibration, TheLatestObtainedWinsNotTheLastEntered) {
   TempDir dir;
   const auto db = dir / "plans.db";
   auto scale = [&](const char* m, const char* obtained) {
-    return run(dir, add(db, {"--kind", "odometer_scale", "--metres-per-pulse", m, "--obtained", obtained}));
+    return run(add(db, {"--kind", "odometer_scale", "--metres-per-pulse", m, "--obtained", obtained}));
   };
   ASSERT_EQ(scale("0.2094", "2026-01-01T00:00:00Z").status, 0);
   Result r = scale("0.2101", "2026-02-01T00:00:00Z");
@@ -168,7 +156,7 @@ TEST(PlansctlCalibration, TheLatestObtainedWinsNotTheLastEntered) {
   const auto latest = storage::Reader(db).latest_calibration(CalibrationKind::odometer_scale);
   ASSERT_TRUE(latest);
   EXPECT_EQ(latest->values, std::vector<double>{0.2101});
-  const json j = list_json(dir, db);
+  const json j = list_json(db);
   EXPECT_DOUBLE_EQ(j["latest"]["odometer_scale"]["metres_per_pulse"].get<double>(), 0.2101);
   EXPECT_EQ(j["latest"]["odometer_scale"]["id"], 2);
   ASSERT_EQ(j["history"].size(), 3u);
@@ -182,21 +170,21 @@ TEST(PlansctlCalibration, TheLatestObtainedWinsNotTheLastEntered) {
   ASSERT_EQ(scale("0.2102", "2026-02-01T00:00:00Z").status, 0);
   EXPECT_EQ(storage::Reader(db).latest_calibration(CalibrationKind::odometer_scale)->values,
             std::vector<double>{0.2102});
-  EXPECT_EQ(list_json(dir, db)["latest"]["odometer_scale"]["id"], 4);
+  EXPECT_EQ(list_json(db)["latest"]["odometer_scale"]["id"], 4);
 }
 
 TEST(PlansctlCalibration, TheTableShowsTheLatestOfEachKindAndTheHistory) {
   TempDir dir;
   const auto db = dir / "plans.db";
-  ASSERT_EQ(run(dir, add(db, {"--kind", "odometer_scale", "--metres-per-pulse", "0.2094", "--obtained",
+  ASSERT_EQ(run(add(db, {"--kind", "odometer_scale", "--metres-per-pulse", "0.2094", "--obtained",
                               "2026-01-01T00:00:00Z"}))
                 .status,
             0);
-  ASSERT_EQ(run(dir, add(db, {"--kind", "odometer_scale", "--metres-per-pulse", "0.2101", "--method",
+  ASSERT_EQ(run(add(db, {"--kind", "odometer_scale", "--metres-per-pulse", "0.2101", "--method",
                               "survey drive", "--obtained", "2026-02-01T00:00:00Z"}))
                 .status,
             0);
-  const Result r = run(dir, {"calibration", "list", "--db", db.string()});
+  const Result r = run({"calibration", "list", "--db", db.string()});
   ASSERT_EQ(r.status, 0) << r.err;
   const auto latest = r.out.find("latest of each kind");
   const auto history = r.out.find("history, newest first: 2 calibrations");
@@ -259,7 +247,7 @@ TEST(PlansctlCalibration, BadInputExits2NamingTheOptionAndWritesNothing) {
   TempDir dir;
   const auto db = dir / "plans.db";
   for (const auto& c : cases) {
-    const Result r = run(dir, add(db, c.args));
+    const Result r = run(add(db, c.args));
     EXPECT_EQ(r.status, 2) << c.needle << "\n" << r.err;
     EXPECT_TRUE(has(r.err, c.needle)) << "expected: " << c.needle << "\nstderr: " << r.err;
     EXPECT_TRUE(has(r.err, "(see 'plansctl calibration --help')")) << r.err;
@@ -273,7 +261,7 @@ TEST(PlansctlCalibration, BadInputExits2NamingTheOptionAndWritesNothing) {
       {{"calibration", "list", "--db", ""}, "--db: expected a file, got ''"},
   };
   for (const auto& [args, needle] : usage) {
-    const Result r = run(dir, args);
+    const Result r = run(args);
     EXPECT_EQ(r.status, 2) << needle;
     EXPECT_TRUE(has(r.err, needle)) << "expected: " << needle << "\nstderr: " << r.err;
   }
@@ -284,11 +272,11 @@ TEST(PlansctlCalibration, AFileThatIsNotAPlansDatabaseIsRefusedAndLeftAsItIs) {
   const auto check = [&](const fs::path& file, const std::string& reason) {
     const std::string before = storage::test::read_file(file);
     const auto mtime = fs::last_write_time(file);
-    Result r = run(dir, add(file, {"--kind", "gyro_misalignment", "--deg", "1"}));
+    Result r = run(add(file, {"--kind", "gyro_misalignment", "--deg", "1"}));
     EXPECT_EQ(r.status, 1) << r.err;
     EXPECT_TRUE(has(r.err, file.string() + ": " + reason)) << r.err;
     EXPECT_TRUE(has(r.err, "the file is left as it is")) << r.err;
-    r = run(dir, {"calibration", "list", "--db", file.string()});
+    r = run({"calibration", "list", "--db", file.string()});
     EXPECT_EQ(r.status, 1) << r.err;
     EXPECT_TRUE(has(r.err, file.string())) << r.err;
     EXPECT_EQ(storage::test::read_file(file), before) << file;
@@ -327,7 +315,7 @@ TEST(PlansctlCalibration, AFileThatIsNotAPlansDatabaseIsRefusedAndLeftAsItIs) {
 TEST(PlansctlCalibration, ListingAMissingDatabaseFailsAndCreatesNothing) {
   TempDir dir;
   const auto db = dir / "none.db";
-  const Result r = run(dir, {"calibration", "list", "--db", db.string()});
+  const Result r = run({"calibration", "list", "--db", db.string()});
   EXPECT_EQ(r.status, 1);
   EXPECT_TRUE(has(r.err, db.string() + ": cannot read the database")) << r.err;
   EXPECT_FALSE(fs::exists(db));
@@ -343,7 +331,7 @@ TEST(PlansctlCalibration, AddsWhilePlansdsWriterHasTheDatabaseOpen) {
   for (int i = 0; i < 100; ++i) writer.push(storage::test::track_row(i, storage::test::utc_s(i)));
   ASSERT_TRUE(writer.flush(10s));
 
-  const Result r = run(dir, add(db, {"--kind", "odometer_scale", "--metres-per-pulse", "0.2101"}));
+  const Result r = run(add(db, {"--kind", "odometer_scale", "--metres-per-pulse", "0.2101"}));
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_FALSE(has(r.out, "created")) << r.out;
 
@@ -366,7 +354,7 @@ TEST(PlansctlCalibration, AWriteLockHeldTooLongFailsAndWritesNothing) {
   {
     storage::Transaction hold(opened.db);  // BEGIN IMMEDIATE: the write lock, as a long commit would
     const auto start = std::chrono::steady_clock::now();
-    const Result r = run(dir, add(db, {"--kind", "gyro_misalignment", "--deg", "1"}));
+    const Result r = run(add(db, {"--kind", "gyro_misalignment", "--deg", "1"}));
     const auto waited = std::chrono::steady_clock::now() - start;
     EXPECT_EQ(r.status, 1) << r.err;
     EXPECT_TRUE(has(r.err, "held the write lock")) << r.err;
@@ -379,16 +367,16 @@ TEST(PlansctlCalibration, AWriteLockHeldTooLongFailsAndWritesNothing) {
 
 TEST(PlansctlCalibration, HelpDescribesBothSubcommands) {
   TempDir dir;
-  Result r = run(dir, {"calibration", "--help"});
+  Result r = run({"calibration", "--help"});
   EXPECT_EQ(r.status, 0);
   for (const char* needle : {"calibration list", "calibration add", "--metres-per-pulse", "--deg", "--c0-deg",
                              "--declination-deg", "--method", "--obtained", "/var/lib/plans/plans.db"}) {
     EXPECT_TRUE(has(r.out, needle)) << needle;
   }
-  r = run(dir, {"calibration", "add", "--help"});
+  r = run({"calibration", "add", "--help"});
   EXPECT_EQ(r.status, 0);
   EXPECT_TRUE(has(r.out, "--metres-per-pulse"));
-  r = run(dir, {"--help"});
+  r = run({"--help"});
   EXPECT_EQ(r.status, 0);
   EXPECT_TRUE(has(r.out, "calibration")) << r.out;
 }

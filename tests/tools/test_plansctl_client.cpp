@@ -16,39 +16,17 @@
 #include "api/json.hpp"
 #include "api/server.hpp"
 #include "tests/api/fixtures.hpp"
+#include "run_plansctl.hpp"
 
 namespace {
 
 using nlohmann::json;
 using plans::api::test::sample_snapshot;
+using plans::tools_test::Result;
 
-struct Result {
-  int status = -1;
-  std::string out, err;
-};
 
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
-Result run(const std::vector<std::string>& args) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("plansctl-client-test-" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  std::string cmd = "'" PLANSCTL "'";
-  for (const auto& a : args) cmd += " '" + a + "'";
-  cmd += " >'" + (dir / "out").string() + "' 2>'" + (dir / "err").string() + "' </dev/null";
-  const int rc = std::system(cmd.c_str());
-  Result r;
-  r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-  r.out = slurp(dir / "out");
-  r.err = slurp(dir / "err");
-  std::filesystem::remove_all(dir);
-  return r;
-}
+Result run(const std::vector<std::string>& args) { return plans::tools_test::run_plansctl(args); }
 
 bool has(const std::string& haystack, const std::string& needle) {
   return haystack.find(needle) != std::string::npos;

@@ -14,7 +14,12 @@
 #include <string>
 #include <vector>
 
+#include "run_plansctl.hpp"
+
 namespace {
+
+using plans::tools_test::Result;
+using plans::tools_test::slurp;
 
 namespace fs = std::filesystem;
 
@@ -22,32 +27,11 @@ const fs::path kData = fs::path(PLANS_TEST_DATA_DIR) / "nmea";
 const std::string kSession = (kData / "session_with_errors.log").string();
 const std::string kAc12 = (kData / "gpsd-3.22" / "ac12.log").string();
 
-struct Result {
-  int status = -1;
-  std::string out, err;
-};
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 // Runs plansctl with `args`, standard input from `stdin_file` (or /dev/null).
 Result run(const std::vector<std::string>& args, const std::string& stdin_file = "/dev/null") {
-  const auto dir = fs::temp_directory_path() / ("plansctl-nmea-test-" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  std::string cmd = "'" PLANSCTL "'";
-  for (const auto& a : args) cmd += " '" + a + "'";
-  cmd += " >'" + (dir / "out").string() + "' 2>'" + (dir / "err").string() + "' <'" + stdin_file + "'";
-  const int rc = std::system(cmd.c_str());
-  Result r;
-  r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-  r.out = slurp(dir / "out");
-  r.err = slurp(dir / "err");
-  fs::remove_all(dir);
-  return r;
+  return plans::tools_test::run_plansctl(args, "", stdin_file);
 }
 
 std::vector<nlohmann::json> json_lines(const std::string& out) {
