@@ -56,10 +56,18 @@ struct HeightErrors {
 
 // Satellite fixes (report §3.4–3.5).
 struct FixErrors {
-  int satellites = 6;                 // Transit: 5–6 in circular polar orbits
-  double transit_static_sigma_m = 50.0;  // per axis, dual channel
+  // Transit: "5 or 6 satellites in ... circular polar orbits". Five, tracked one at a time
+  // (sim::PassDetector), give the report's Fig. 9: a fix every 36–42 min at 65–75°N, 50 min at 60°N
+  // (the report's §6.3 "~50 minutes (at 60 degrees latitude)") and 84–94 min at 0–30°N ("about once
+  // every 90 minutes at low latitudes"); six give 34–37 min and 73–83 min (docs/accuracy.md).
+  int satellites = 5;
+  // "The dual channel fixes will have rms position errors of about 50 metres": the magnitude of an
+  // error "random (uncorrelated) in direction" (report §3.4.1), i.e. 50 m radial, 50/√2 per axis.
+  double transit_static_sigma_m = 50.0 / 1.4142135623730951;  // per axis, dual channel
   double transit_report_delay_s = 600.0;  // from closest approach to the receiver's report
-  // The receiver's usable range of maximum elevation (transit::TransitModel's defaults).
+  // The receiver's fix window of maximum elevation (transit::TransitModel's defaults): below 10° the
+  // tropospheric error exceeds 15 m (report Fig. 10); near the zenith the cross-track position is
+  // unobservable (transit.hpp). The receiver locks only on passes predicted inside it.
   double transit_min_elevation_deg = 10.0, transit_max_elevation_deg = 75.0;
   double gnss_sigma_per_hdop_m = 5.0;  // per axis
   double gnss_min_hdop = 0.8, gnss_max_hdop = 2.5;

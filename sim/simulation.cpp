@@ -292,6 +292,10 @@ class Run {
   void pass(const DetectedPass& p) {
     ++result_.passes;
     if (!s_.transit) return;
+    if (!p.tracked) {
+      ++result_.passes_untracked;
+      return;
+    }
     pending_.push_back({p, moment_at(p.tca_s), p.tca_s + m_.fixes.transit_report_delay_s});
   }
   void report_due_fixes() {
@@ -319,11 +323,13 @@ class Run {
     ++result_.fixes_reported;
     result_.fix_times_s.push_back(r.tca_s);
     if (o_.sink) o_.sink->transit(t_, r);
-    nav_.on_transit_fix(r.tca_s, r.lat_rad, r.lon_rad, r.max_elevation_rad, r.direction, r.side, r.sigma_m);
-    // "Transit position": the fix, carried to now by the filter's own motion since its closest approach.
+    // "Transit position": the fix, carried to now by the filter's own motion since its closest approach,
+    // measured on the filter's track before it fuses the fix (after, the track jumps by the filter's
+    // correction, which is not motion: counting it made the figure 327 m instead of 222 m at 65°N).
     const auto now = nav_.solution().position;
     const auto moved = offset(e_, now, q.at.solution);
     fix_track_ = geodesy::dr_step(e_, at, moved.north_m, moved.east_m, 1.0);
+    nav_.on_transit_fix(r.tca_s, r.lat_rad, r.lon_rad, r.max_elevation_rad, r.direction, r.side, r.sigma_m);
   }
   void advance_fix_track() {
     if (!fix_track_) return;

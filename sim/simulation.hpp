@@ -72,6 +72,7 @@ struct Sample {
 struct RunResult {
   std::vector<Sample> samples;
   int passes = 0;          // passes seen above the mask
+  int passes_untracked = 0;  // of those, passes lost while the receiver tracked another satellite
   int fixes_reported = 0;  // usable passes the receiver solved and reported
   int fixes_accepted = 0;  // Transit updates the filter accepted (two per fix)
   std::vector<double> fix_times_s;  // closest approach of each reported fix

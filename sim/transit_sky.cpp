@@ -1,7 +1,9 @@
 #include "sim/transit_sky.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace plans::sim {
 
@@ -56,9 +58,49 @@ double elevation_rad(const geodesy::Ellipsoid& e, const geodesy::Position& from,
   return std::asin(std::clamp(los.dot(up) / los.norm(), -1.0, 1.0));
 }
 
-PassDetector::PassDetector(const Constellation& constellation, double step_s, double min_elevation_rad)
-    : constellation_(&constellation), step_s_(step_s), min_elevation_rad_(min_elevation_rad),
+namespace {
+
+struct Peak {
+  double t_s, elevation_rad;
+};
+// The maximum of a unimodal elevation(t) in [lo, hi], by golden-section search (a parabola through
+// the samples is off by a degree for passes near the zenith, where the peak is sharp).
+template <class Elevation>
+Peak golden_peak(const Elevation& elevation, double lo, double hi) {
+  const double g = (std::sqrt(5.0) - 1) / 2;
+  double a = hi - g * (hi - lo), b = lo + g * (hi - lo), ea = elevation(a), eb = elevation(b);
+  while (hi - lo > 0.05) {
+    if (ea < eb) {
+      lo = a, a = b, ea = eb, b = lo + g * (hi - lo), eb = elevation(b);
+    } else {
+      hi = b, b = a, eb = ea, a = hi - g * (hi - lo), ea = elevation(a);
+    }
+  }
+  const double t = 0.5 * (lo + hi);
+  return {t, elevation(t)};
+}
+
+}  // namespace
+
+PassDetector::PassDetector(const Constellation& constellation, double step_s, double mask_rad, bool one_at_a_time)
+    : constellation_(&constellation), step_s_(step_s), mask_rad_(mask_rad), one_at_a_time_(one_at_a_time),
       history_(static_cast<std::size_t>(constellation.size())) {}
+
+double PassDetector::predicted_maximum_rad(int k, double t_s, const geodesy::Position& from, double* tca_s) const {
+  const auto& e = constellation_->model().ellipsoid;
+  const auto elevation = [&](double t) { return elevation_rad(e, from, constellation_->ecef_m(k, t)); };
+  // Step forward until the elevation falls (at most half an orbit), then search between.
+  double before = t_s - step_s_, at = t_s, el = elevation(at);
+  const double limit = t_s + constellation_->model().period_s() / 2;
+  for (double next = at + step_s_; next <= limit; next += step_s_) {
+    const double en = elevation(next);
+    if (en < el) break;
+    before = at, at = next, el = en;
+  }
+  const Peak p = golden_peak(elevation, before, at + step_s_);
+  if (tca_s) *tca_s = p.t_s;
+  return p.elevation_rad;
+}
 
 std::vector<DetectedPass> PassDetector::update(double t_s, const geodesy::Position& receiver) {
   std::vector<DetectedPass> out;
@@ -70,30 +112,38 @@ std::vector<DetectedPass> PassDetector::update(double t_s, const geodesy::Positi
     h.t[1] = h.t[2], h.el[1] = h.el[2];
     h.t[2] = t_s, h.el[2] = el;
     h.n = std::min(h.n + 1, 3);
-    if (h.n < 3 || !(h.el[1] > h.el[0] && h.el[1] >= h.el[2]) || h.el[1] < min_elevation_rad_) continue;
-    // The maximum, by golden-section search between the neighbouring samples (a parabola through
-    // the samples is off by a degree for passes near the zenith, where the peak is sharp).
-    const auto elevation = [&](double t) { return elevation_rad(e, receiver, constellation_->ecef_m(k, t)); };
-    double lo = h.t[0], hi = h.t[2];
-    const double g = (std::sqrt(5.0) - 1) / 2;
-    double a = hi - g * (hi - lo), b = lo + g * (hi - lo), ea = elevation(a), eb = elevation(b);
-    while (hi - lo > 0.05) {
-      if (ea < eb) {
-        lo = a, a = b, ea = eb, b = lo + g * (hi - lo), eb = elevation(b);
-      } else {
-        hi = b, b = a, eb = ea, a = hi - g * (hi - lo), ea = elevation(a);
-      }
+  }
+  // The tracking loop: a satellite that set frees it; a rising one whose predicted maximum is inside
+  // the fix window takes it (at the first call, a satellite already up counts as rising).
+  if (tracking_ >= 0 && history_[static_cast<std::size_t>(tracking_)].el[2] < mask_rad_) tracking_ = -1;
+  const auto& model = constellation_->model();
+  for (int k = 0; k < constellation_->size(); ++k) {
+    auto& h = history_[static_cast<std::size_t>(k)];
+    if (h.el[2] < mask_rad_ || (h.n > 1 && h.el[1] >= mask_rad_)) continue;  // not rising
+    h.tracked = !one_at_a_time_;
+    if (!one_at_a_time_ || tracking_ >= 0) continue;
+    const double predicted = predicted_maximum_rad(k, t_s, receiver);
+    if (predicted >= model.min_fix_elevation_rad && predicted <= model.max_fix_elevation_rad) {
+      tracking_ = k;
+      h.tracked = true;
     }
+  }
+  for (int k = 0; k < constellation_->size(); ++k) {
+    const auto& h = history_[static_cast<std::size_t>(k)];
+    if (h.n < 3 || !(h.el[1] > h.el[0] && h.el[1] >= h.el[2]) || h.el[1] < mask_rad_) continue;
+    const auto elevation = [&](double t) { return elevation_rad(e, receiver, constellation_->ecef_m(k, t)); };
+    const Peak peak = golden_peak(elevation, h.t[0], h.t[2]);
     DetectedPass p;
     p.satellite = k;
-    p.tca_s = 0.5 * (lo + hi);
-    p.max_elevation_rad = elevation(p.tca_s);
+    p.tca_s = peak.t_s;
+    p.max_elevation_rad = peak.elevation_rad;
     p.direction = constellation_->northbound(k, p.tca_s) ? transit::Direction::northbound
                                                          : transit::Direction::southbound;
     const Eigen::Vector3d sat = constellation_->ecef_m(k, p.tca_s);
     const double sub_lon = std::atan2(sat.y(), sat.x());
     p.side = geodesy::wrap_lon_rad(sub_lon - receiver.lon_rad) >= 0 ? transit::Side::east
                                                                     : transit::Side::west;
+    p.tracked = h.tracked;
     out.push_back(p);
   }
   return out;

@@ -3,7 +3,12 @@
 //  - the simulated sensors are at least as hard as the report's (DR position, gyro heading and
 //    flux-valve heading RMS ≥ 0.65 × the report's),
 //  - PLANS's RMS position and heading errors are at most the report's,
-//  - the filter's 95 % ellipse holds the truth 90–99 % of the time.
+//  - the filter's 95 % ellipse holds the truth 90–99 % of the time,
+//  - at the report's difficulty: a Transit fix every 30–50 min on average ("in the Canadian arctic
+//    (latitude greater than 60 degrees), Transit fixes should occur on average about once every 30 to
+//    50 minutes", report §3.4, Fig. 9), and at 65°N the "Transit position" (the fixes dead-reckoned with
+//    the filter's velocity) within ±25 % of the report's. Near the pole it is not: there it follows the
+//    filter's velocity, and PLANS is 2.5 × better than the report's filter (docs/accuracy.md).
 // docs/accuracy.md has the same numbers (plans-sim accuracy).
 #include <gtest/gtest.h>
 
@@ -31,10 +36,11 @@ TEST_P(ReportBar, SensorsAsHardPlansAsGoodUncertaintyHonest) {
   const auto r = monte_carlo(s, sensor_model(s), Environment::load(s), o);
   const auto& m = r.summary;
   std::printf("%s: position %.0f (report %.0f) m, heading %.2f (%.2f) deg, DR %.0f (%.0f) m, gyro %.2f (%.2f), "
-              "flux %.2f (%.2f) deg, containment95 %.3f, NEES %.2f, fix interval %.1f min, %.1f s\n",
+              "flux %.2f (%.2f) deg, Transit %.0f (%.0f) m, containment95 %.3f, NEES %.2f, fix interval %.1f min, "
+              "%.1f s\n",
               s.name.c_str(), m.plans_position_m, rep.plans_position_m, m.plans_heading_deg, rep.plans_heading_deg,
               m.dr_position_m, rep.dr_position_m, m.gyro_heading_deg, rep.gyro_heading_deg, m.flux_heading_deg,
-              rep.flux_heading_deg, m.containment95, m.nees, m.fix_interval_min, r.wall_s);
+              rep.flux_heading_deg, m.fix_position_m, rep.fix_position_m, m.containment95, m.nees, m.fix_interval_min, r.wall_s);
 #ifdef PLANS_SANITIZE_BUILD
   EXPECT_GT(m.samples, 0);
   EXPECT_TRUE(std::isfinite(m.plans_position_m) && std::isfinite(m.nees));
@@ -48,6 +54,12 @@ TEST_P(ReportBar, SensorsAsHardPlansAsGoodUncertaintyHonest) {
   EXPECT_LE(m.plans_heading_deg, rep.plans_heading_deg);
   EXPECT_GE(m.containment95, 0.90);
   EXPECT_LE(m.containment95, 0.99);
+  EXPECT_GE(m.fix_interval_min, 30.0);
+  EXPECT_LE(m.fix_interval_min, 50.0);
+  if (s.lat_deg < 70) {
+    EXPECT_GE(m.fix_position_m, 0.75 * rep.fix_position_m);
+    EXPECT_LE(m.fix_position_m, 1.25 * rep.fix_position_m);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(PaperScenarios, ReportBar,

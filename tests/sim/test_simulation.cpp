@@ -70,7 +70,7 @@ TEST(Simulation, SensorsRunAtTheirRatesAndFixesArriveAfterTheirPass) {
   EXPECT_EQ(sink.baro_n, 2 * 360);
   EXPECT_EQ(sink.gnss_n, 3600 / 30);  // the first hour of every six
   EXPECT_EQ(sink.transit_n, r.fixes_reported);
-  EXPECT_GT(r.fixes_reported, 2);
+  EXPECT_GE(r.fixes_reported, 2);  // a fix every 30–50 min (report Fig. 9), each 10 min late
   EXPECT_NEAR(sink.max_report_delay, 600, 1.0);
   EXPECT_DOUBLE_EQ(sink.last_speed, 10.0);
   EXPECT_EQ(r.samples.size(), 120u);
@@ -148,7 +148,9 @@ TEST(FilterConfig, TheFilterIsToldItsSensors) {
   EXPECT_DOUBLE_EQ(c.magnetic_noise.gimbal_coefficient_nt_s_per_m, m.flux.gimbal_nt_s_per_m);
   EXPECT_DOUBLE_EQ(c.process.gyro_heading.tau_s, m.gyro.gc_tau_s);
   EXPECT_NEAR(c.gyrocompass_error_rad / std::cos(65 * deg) / deg, 1.0, 1e-9);
-  EXPECT_DOUBLE_EQ(c.transit_static_sigma_m, 50.0);
+  EXPECT_DOUBLE_EQ(c.transit_static_sigma_m, m.fixes.transit_static_sigma_m);
+  // The report's "rms position errors of about 50 metres" is radial: 50/√2 per axis.
+  EXPECT_NEAR(std::hypot(m.fixes.transit_static_sigma_m, m.fixes.transit_static_sigma_m), 50.0, 1e-9);
 }
 
 }  // namespace
