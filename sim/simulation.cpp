@@ -409,10 +409,12 @@ nav::NavigatorConfig filter_config(const Scenario& s, const SensorModel& m) {
   c.process.gyro_heading.tau_s = m.gyro.gc_tau_s;
   c.process.gyro_drift = {m.gyro.dg_drift_tau_s, std::pow(m.gyro.dg_drift_sigma_deg_per_h * deg / 3600.0, 2)};
   c.initial_drift_sigma_rad_per_s = m.gyro.dg_drift_sigma_deg_per_h * deg / 3600.0;
-  // A gyrocompass starts with its own steady-state error, which is more than 2° above 60°N.
+  // A gyrocompass starts with its own steady-state error and the residual misalignment (the truth's
+  // x5 at t = 0), not the default 2°: at 65°N with the report's 1.0° a 2° start made the filter
+  // trust its first fixes' heading information too little.
   if (s.mode == nav::GyroMode::gyrocompass) {
-    c.initial_heading_sigma_rad = std::max(c.initial_heading_sigma_rad,
-                                           c.gyrocompass_error_rad / std::cos(s.lat_deg * deg));
+    c.initial_heading_sigma_rad =
+        std::hypot(c.gyrocompass_error_rad / std::cos(s.lat_deg * deg), m.gyro.misalignment_sigma_deg * deg);
   }
   c.magnetic_noise.gimbal_coefficient_nt_s_per_m = m.flux.gimbal_nt_s_per_m;
   c.magnetic_noise.low_latitude_noise_rad = m.flux.static_field_noise_nt / c.magnetic_noise.low_latitude_field_nt;

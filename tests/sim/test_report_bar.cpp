@@ -40,7 +40,8 @@ TEST_P(ReportBar, SensorsAsHardPlansAsGoodUncertaintyHonest) {
               "%.1f s\n",
               s.name.c_str(), m.plans_position_m, rep.plans_position_m, m.plans_heading_deg, rep.plans_heading_deg,
               m.dr_position_m, rep.dr_position_m, m.gyro_heading_deg, rep.gyro_heading_deg, m.flux_heading_deg,
-              rep.flux_heading_deg, m.fix_position_m, rep.fix_position_m, m.containment95, m.nees, m.fix_interval_min, r.wall_s);
+              rep.flux_heading_deg, m.fix_position_m, rep.fix_position_m, m.containment95, m.nees, m.fix_interval_min,
+              r.wall_s);
 #ifdef PLANS_SANITIZE_BUILD
   EXPECT_GT(m.samples, 0);
   EXPECT_TRUE(std::isfinite(m.plans_position_m) && std::isfinite(m.nees));

@@ -148,6 +148,11 @@ TEST(FilterConfig, TheFilterIsToldItsSensors) {
   EXPECT_DOUBLE_EQ(c.magnetic_noise.gimbal_coefficient_nt_s_per_m, m.flux.gimbal_nt_s_per_m);
   EXPECT_DOUBLE_EQ(c.process.gyro_heading.tau_s, m.gyro.gc_tau_s);
   EXPECT_NEAR(c.gyrocompass_error_rad / std::cos(65 * deg) / deg, 1.0, 1e-9);
+  // It starts with the truth's x5 statistics: the gyrocompass's own error and the misalignment.
+  EXPECT_NEAR(c.initial_heading_sigma_rad / deg, std::hypot(1.0, m.gyro.misalignment_sigma_deg), 1e-9);
+  const auto dg = *find_scenario("paper-dg-65n");
+  EXPECT_DOUBLE_EQ(filter_config(dg, sensor_model(dg)).initial_heading_sigma_rad,
+                   nav::NavigatorConfig{}.initial_heading_sigma_rad);
   EXPECT_DOUBLE_EQ(c.transit_static_sigma_m, m.fixes.transit_static_sigma_m);
   // The report's "rms position errors of about 50 metres" is radial: 50/√2 per axis.
   EXPECT_NEAR(std::hypot(m.fixes.transit_static_sigma_m, m.fixes.transit_static_sigma_m), 50.0, 1e-9);
