@@ -84,6 +84,16 @@ std::vector<Scenario> all_scenarios() {
                 "GNSS 30 min in every 8 h, Transit-type fixes, WMM2025 at 2026.5";
     out.push_back(s);
   }
+  {
+    // The report's 65°N drive started at 30°N: its Fig. 9 low-latitude fix rate ("about once every 90
+    // minutes at low latitudes", §6.3), with the text's gyrocompass (1°/cos lat: 1.15° here).
+    Scenario s = paper("transit-30n", false, nav::GyroMode::gyrocompass, {});
+    s.lat_deg = 30.0;
+    s.gyrocompass_sigma_at_start_deg.reset();
+    s.report.reset();
+    s.summary = "30N 100W heading NE at 10 m/s, gyrocompass, Transit only, IGRF at 1985.5 (Fig. 9's low latitude)";
+    out.push_back(s);
+  }
   return out;
 }
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "sim/monte_carlo.hpp"
 
@@ -125,6 +126,19 @@ TEST(Simulation, GyroAndOdometerErrorsMakeDeadReckoningDrift) {
   EXPECT_GT(r.summary.dr_position_m, 1000.0);
   // The filter with Transit fixes does far better than DR.
   EXPECT_LT(r.summary.plans_position_m, 0.2 * r.summary.dr_position_m);
+}
+
+// The report's Fig. 9 and §6.3: Transit fixes come "about once every 90 minutes at low latitudes and more
+// frequently at higher latitudes"; in the arctic "about once every 30 to 50 minutes" (test_report_bar).
+TEST(Simulation, FixesComeAboutEveryNinetyMinutesAtLowLatitude) {
+  const auto s = *find_scenario("transit-30n");
+  const Environment e = Environment::load(s);
+  MonteCarloOptions o;
+  o.runs = 4;
+  const auto r = monte_carlo(s, sensor_model(s), e, o);
+  std::printf("transit-30n: a fix every %.1f min\n", r.summary.fix_interval_min);
+  EXPECT_GE(r.summary.fix_interval_min, 75.0);
+  EXPECT_LE(r.summary.fix_interval_min, 105.0);
 }
 
 TEST(Sample, NeesIsTheMahalanobisDistanceOfThePositionError) {
