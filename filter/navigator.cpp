@@ -289,9 +289,11 @@ void Navigator::on_magnetic_heading(double t_s, double magnetic_heading_rad) {
     prefilter_.reset();
     return;
   }
-  // Declination error grows as the field weakens: σ = variation / H (report §3.2), at most 90°.
+  // Declination error grows as the field weakens: σ = variation / H (report §3.2), at most 90°; the
+  // calibration's residual deviation adds to it.
   const double sigma3 = std::min(config_.field_variation_nt / field.h_nt, geodesy::pi / 2);
-  config_.process.mag_heading.variance = sigma3 * sigma3;
+  config_.process.mag_heading.variance =
+      sigma3 * sigma3 + config_.deviation_residual_rad * config_.deviation_residual_rad;
   const double declination_rad = field.declination_deg * geodesy::deg;
   const double true_magnetic =
       config_.magnetic_deviation ? config_.magnetic_deviation->corrected_heading_rad(magnetic_heading_rad, declination_rad)

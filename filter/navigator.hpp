@@ -69,8 +69,14 @@ struct NavigatorConfig {
   MagneticNoise magnetic_noise;
   int magnetic_prefilter_samples = 60;
   double min_horizontal_field_nt = 1000.0;  // weaker: magnetic heading is not used (deweighted)
-  // Temporal field variation (1σ, nT): the declination's Markov part x3 has M3 = (this / H)².
+  // Temporal field variation (1σ, nT): the declination's Markov part x3 has M3 = (this / H)² +
+  // deviation_residual_rad².
   double field_variation_nt = 100.0;
+  // 1σ of the flux valve's deviation left after calibration (report §3.2: soft iron m2, hard iron m3,
+  // misalignment m4), rad, ≥ 0. On a steady heading it is a bias the prefilter cannot average away;
+  // where H is strong it outweighs variation / H (0.23° at 25 000 nT), and without it the filter trusts
+  // the flux valve too much there (position NEES 9 at 30°N in the simulator, docs/filter-tuning.md).
+  double deviation_residual_rad = 0.0;
   double decimal_year = 2026.0;             // for the magnetic model; set_decimal_year updates it
   // The model is evaluated again after this distance (m) or time (s). r km from a dip pole a step of
   // d km turns the declination by up to d/r rad: 500 m is 0.07° at 400 km, where H ≈ 1 000 nT and the

@@ -419,6 +419,11 @@ nav::NavigatorConfig filter_config(const Scenario& s, const SensorModel& m) {
   c.magnetic_noise.gimbal_coefficient_nt_s_per_m = m.flux.gimbal_nt_s_per_m;
   c.magnetic_noise.low_latitude_noise_rad = m.flux.static_field_noise_nt / c.magnetic_noise.low_latitude_field_nt;
   c.field_variation_nt = m.flux.field_variation_nt;
+  // The calibration residuals' 1σ on a random heading: a·sin(θ + δ) has rms a/√2.
+  c.deviation_residual_rad = std::sqrt(std::pow(m.flux.hard_iron_deg / std::sqrt(2.0), 2) +
+                                       std::pow(m.flux.soft_iron_deg / std::sqrt(2.0), 2) +
+                                       std::pow(m.flux.misalignment_deg, 2)) *
+                             deg;
   c.transit_static_sigma_m = m.fixes.transit_static_sigma_m;
   c.transit_model.min_fix_elevation_rad = m.fixes.transit_min_elevation_deg * deg;
   c.transit_model.max_fix_elevation_rad = m.fixes.transit_max_elevation_deg * deg;

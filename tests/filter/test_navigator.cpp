@@ -189,16 +189,16 @@ geomag::MagneticModel wmm2025() {
   return geomag::MagneticModel::from_wmm_cof(in, "WMM2025.COF");
 }
 
-// Drive with a flux valve at 1 Hz: magnetic heading = true heading − declination + white noise.
+// Drive with a flux valve at 1 Hz: magnetic heading = true heading − declination + bias + white noise.
 void drive_with_flux_valve(Drive& d, const geomag::MagneticModel& model, double seconds, double noise_deg,
-                           std::mt19937_64& rng) {
+                           std::mt19937_64& rng, double bias_deg = 0.0) {
   std::normal_distribution<double> n01;
   const int steps = static_cast<int>(seconds / 0.25);
   for (int i = 0; i < steps; ++i) {
     d.step();
     if (i % 4 == 3) {
       const auto f = model.evaluate(d.truth.lat_rad / deg, d.truth.lon_rad / deg, 0.0, d.config.decimal_year);
-      d.nav.on_magnetic_heading(d.t, d.heading_rad - f.declination_deg * deg + noise_deg * deg * n01(rng));
+      d.nav.on_magnetic_heading(d.t, d.heading_rad - f.declination_deg * deg + (bias_deg + noise_deg * n01(rng)) * deg);
     }
   }
 }
@@ -215,6 +215,26 @@ TEST(Navigator, MagneticHeadingBoundsTheGyrocompassError) {
   EXPECT_EQ(st.rejected, 0);
   EXPECT_FALSE(d.nav.status().magnetic_deweighted);
   EXPECT_LT(std::abs(d.heading_error_deg()), 0.7) << d.heading_error_deg();
+}
+
+// A flux valve whose calibration left a 1° bias, where the field is strong (30°N: variation / H ≈ 0.2°).
+// Not told of the residual the filter pulls its heading to the flux valve's and trusts it; told, it
+// still leans on the flux valve but knows by how much it may be wrong.
+TEST(Navigator, ACalibrationResidualTheFilterIsToldOfKeepsItsHeadingHonest) {
+  const auto model = wmm2025();
+  const auto ratio = [&](double residual_deg) {
+    NavigatorConfig c;
+    c.deviation_residual_rad = residual_deg * deg;
+    Drive d(c, {30 * deg, -100 * deg, 0}, 45 * deg, 10.0, GyroMode::gyrocompass);
+    d.nav = Navigator(d.config, d.truth, 0.0, &model, nullptr);
+    std::mt19937_64 rng(5);
+    drive_with_flux_valve(d, model, 3600.0, 0.5, rng, 1.0);
+    return std::abs(d.heading_error_deg()) / (d.nav.solution().sigma_heading_rad / deg);
+  };
+  const double untold = ratio(0.0), told = ratio(1.0);
+  std::printf("heading error / sigma: %.1f untold, %.1f told\n", untold, told);
+  EXPECT_GT(untold, 2.5);  // 2.5σ: a 1 % event for an honest filter
+  EXPECT_LT(told, 1.5);
 }
 
 TEST(Navigator, MagneticHeadingIsDeweightedWhereTheFieldIsWeak) {

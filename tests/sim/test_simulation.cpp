@@ -139,6 +139,12 @@ TEST(Simulation, FixesComeAboutEveryNinetyMinutesAtLowLatitude) {
   std::printf("transit-30n: a fix every %.1f min\n", r.summary.fix_interval_min);
   EXPECT_GE(r.summary.fix_interval_min, 75.0);
   EXPECT_LE(r.summary.fix_interval_min, 105.0);
+  // Where the field is strong the flux valve's calibration residual, not the field's variation, is its
+  // error: told of it, the filter stays honest (containment 0.81 and NEES 9 without it).
+  std::printf("containment95 %.3f, NEES %.2f, position %.0f m\n", r.summary.containment95, r.summary.nees,
+              r.summary.plans_position_m);
+  EXPECT_GE(r.summary.containment95, 0.90);
+  EXPECT_LE(r.summary.nees, 3.0);
 }
 
 TEST(Sample, NeesIsTheMahalanobisDistanceOfThePositionError) {
@@ -168,6 +174,8 @@ TEST(FilterConfig, TheFilterIsToldItsSensors) {
   EXPECT_DOUBLE_EQ(filter_config(dg, sensor_model(dg)).initial_heading_sigma_rad,
                    nav::NavigatorConfig{}.initial_heading_sigma_rad);
   EXPECT_DOUBLE_EQ(c.transit_static_sigma_m, m.fixes.transit_static_sigma_m);
+  // Hard iron 0.5° and soft iron 0.3° amplitudes (rms a/√2) and the 0.3° misalignment.
+  EXPECT_NEAR(c.deviation_residual_rad / deg, std::sqrt(0.125 + 0.045 + 0.09), 1e-9);
   // The report's "rms position errors of about 50 metres" is radial: 50/√2 per axis.
   EXPECT_NEAR(std::hypot(m.fixes.transit_static_sigma_m, m.fixes.transit_static_sigma_m), 50.0, 1e-9);
 }
