@@ -325,7 +325,7 @@ class Run {
     if (o_.sink) o_.sink->transit(t_, r);
     // "Transit position": the fix, carried to now by the filter's own motion since its closest approach,
     // measured on the filter's track before it fuses the fix (after, the track jumps by the filter's
-    // correction, which is not motion: counting it made the figure 327 m instead of 222 m at 65°N).
+    // correction, which is not motion: counting it made the figure 327 m instead of 220 m at 65°N).
     const auto now = nav_.solution().position;
     const auto moved = offset(e_, now, q.at.solution);
     fix_track_ = geodesy::dr_step(e_, at, moved.north_m, moved.east_m, 1.0);
