@@ -257,7 +257,8 @@ TEST(RecordPole, TransitFixesAreReportedAfterTheirClosestApproach) {
     const auto it = truth.find(std::llround(*tca));
     ASSERT_NE(it, truth.end()) << l;
     EXPECT_LT(distance_m(it->second.lat_deg, it->second.lon_deg, f->lat_deg, f->lon_deg), 500.0) << l;  // 10σ of the static error
-    EXPECT_EQ(f->sigma_m, SensorModel{}.fixes.transit_static_sigma_m);
+    ASSERT_TRUE(f->sigma_m) << l;
+    EXPECT_NEAR(*f->sigma_m, SensorModel{}.fixes.transit_static_sigma_m, 0.05) << l;  // $PPLTF: 0.1 m
   }
   EXPECT_GE(pltf_n, 1);
   EXPECT_EQ(pltf_n, r.counts.fixes);
