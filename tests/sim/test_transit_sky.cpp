@@ -68,8 +68,7 @@ TEST(PassDetector, FindsEveryMaximumAndItsElevationDirectionAndSide) {
       }
     }
   }
-  // Six satellites at 65°N: the report's "30–50 min above 60°" counts usable passes; all passes above
-  // 5° come more often.
+  // Six satellites at 65°N: every pass above 5°, tracked or not (FixRate below counts the fixes).
   EXPECT_GT(passes, 24 * 60 / 50);
   EXPECT_LT(passes, 24 * 60 / 5);
 }
