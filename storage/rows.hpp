@@ -100,6 +100,7 @@ enum class EventKind {
   cold_start,        // started without one (detail: why)
   storage_fault,     // storage could not write, or found its file removed (detail: what)
   storage_recovery,  // … and writes again
+  retention,         // retention deleted rows (detail: which table, how many, which time range, why)
 };
 std::string_view name(EventKind kind);
 std::optional<EventKind> parse_event_kind(std::string_view text);

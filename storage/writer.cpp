@@ -184,6 +184,9 @@ void Writer::run(std::stop_token stop) {
       status_.last_fault = *result.recreated;
     }
     status_.pruned_rows += result.pruned_rows;
+    if (options_.on_retention) {
+      for (const auto& line : result.pruned) options_.on_retention(line);
+    }
 
     if (result.fault) {
       if (status_.ok) {

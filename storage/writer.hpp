@@ -58,6 +58,9 @@ struct WriterOptions {
   std::chrono::milliseconds retention_budget{50};       // prune steps per look, at most this long
   std::chrono::milliseconds shutdown_timeout{5000};     // the destructor's flush waits this long
   std::function<UtcTime()> clock;  // UTC for commit times and retention; empty: the system clock
+  // Called on the writer's thread with each retention deletion's description (also stored as a
+  // `retention` event), for the log.
+  std::function<void(const std::string&)> on_retention;
 };
 
 struct WriterStatus {

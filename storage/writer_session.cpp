@@ -134,6 +134,7 @@ void WriterSession::upkeep(CommitResult& result, bool had_snapshot, UtcTime now)
       do {
         const PruneStep step = prune_step(*db_, *options_.retention, now);
         result.pruned_rows += step.deleted_rows;
+        result.pruned.insert(result.pruned.end(), step.deletions.begin(), step.deletions.end());
         retention_more_ = step.more;
       } while (retention_more_ && Clock::now() < deadline);
     }

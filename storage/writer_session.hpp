@@ -25,6 +25,7 @@ struct CommitResult {
   std::string notice;            // open_or_create's notice, when the file was opened
   std::uint64_t extra_rows = 0;  // rows the session added itself (events about the file)
   std::int64_t pruned_rows = 0;
+  std::vector<std::string> pruned;  // what retention deleted, one line per table and step
 };
 
 class WriterSession {

@@ -1,4 +1,4 @@
-// plansd's configuration: the typed values of /etc/plans/plansd.toml (INTERFACES.md "Files").
+// plansd's configuration: the typed values of /etc/plans/plansd.toml (docs/interfaces.md "Files").
 //
 // Every member is a plain value with its unit in its name (or SI). The TOML file uses the same
 // names except where a unit is converted: angles are written in degrees (`_deg`, `_deg_per_h`) and
@@ -27,7 +27,7 @@
 
 namespace plans::config {
 
-// [can] The SocketCAN bridge (INTERFACES.md "CAN").
+// [can] The SocketCAN bridge (docs/interfaces.md "CAN").
 struct CanConfig {
   std::string interface = "can0";  // a Linux interface name: 1–15 characters, no '/', ':' or space
   // The six sensor frames use base_id … base_id + 5 (11-bit IDs), so base_id ≤ 0x7FA.
@@ -40,7 +40,7 @@ struct CanConfig {
   bool operator==(const CanConfig&) const = default;
 };
 
-// [receiver] The serial NMEA 0183 receiver (INTERFACES.md "Receiver"). Any talker is accepted (GP,
+// [receiver] The serial NMEA 0183 receiver (docs/interfaces.md "Receiver"). Any talker is accepted (GP,
 // GN, GL, …): there is nothing to configure about it.
 struct ReceiverConfig {
   std::string device = "/dev/ttyUSB0";  // an absolute path (tty or pty); "" = no receiver
@@ -80,7 +80,7 @@ struct ListenAddress {
   bool operator==(const ListenAddress&) const = default;
 };
 
-// [api] The HTTP/JSON API (INTERFACES.md "HTTP/JSON API").
+// [api] The HTTP/JSON API (docs/interfaces.md "HTTP/JSON API").
 struct ApiConfig {
   bool enabled = true;
   ListenAddress listen;  // TOML: listen = "HOST:PORT" or "[IPv6]:PORT"
@@ -93,7 +93,7 @@ struct StorageConfig {
   double track_interval_s = 1.0;                               // one track row per this, s, > 0
   double snapshot_interval_s = 60.0;  // state and covariance saved every this, s, > 0
   double resume_max_age_s = 3600.0;   // a saved state older than this at start is not resumed, s
-  int retention_days = 30;            // track rows older than this are deleted, ≥ 1
+  int retention_days = 30;            // track, fixes, events older than this are deleted; 0 = keep all
   int retention_max_mb = 512;         // the oldest track rows go first beyond this size, MiB, ≥ 1
   // An unreadable or corrupt database: false refuses to start (the operator decides), true moves
   // it aside and starts a fresh one.
@@ -111,7 +111,7 @@ struct LogConfig {
   bool operator==(const LogConfig&) const = default;
 };
 
-// [record] Recording of the raw inputs as a session plansd --replay reads (INTERFACES.md
+// [record] Recording of the raw inputs as a session plansd --replay reads (docs/interfaces.md
 // "Recorded sessions").
 struct RecordConfig {
   std::filesystem::path dir;  // DIR/can.log and DIR/nmea.log; "" = no recording

@@ -231,7 +231,7 @@ void walk(Visitor& v, DaemonConfig& c) {
     v.number("track_interval_s", s.track_interval_s, positive());
     v.number("snapshot_interval_s", s.snapshot_interval_s, positive());
     v.number("resume_max_age_s", s.resume_max_age_s, positive());
-    v.whole("retention_days", s.retention_days, ints(1, 36500));
+    v.whole("retention_days", s.retention_days, ints(0, 36500));
     v.whole("retention_max_mb", s.retention_max_mb, ints(1, 1 << 30));
     v.boolean("create_fresh_if_unusable", s.create_fresh_if_unusable);
   });

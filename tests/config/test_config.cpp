@@ -106,7 +106,7 @@ TEST(Defaults, EmptyFileAndCommentsOnlyGiveThem) {
   EXPECT_TRUE(parse_config("[can]\n[filter.gate_sigma]\n", "tables.toml") == default_config());
 }
 
-// The values the contract names (INTERFACES.md, the brief) and the filter's own defaults.
+// The values the contract names (docs/interfaces.md, the brief) and the filter's own defaults.
 TEST(Defaults, AreTheContractValues) {
   const DaemonConfig c = default_config();
   EXPECT_EQ(c.can.interface, "can0");

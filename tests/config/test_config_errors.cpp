@@ -51,7 +51,7 @@ TEST(Errors, WrongType) {
   EXPECT_EQ(error_of("[can]\nenabled = 1\n"),
             "test.toml:2:1: can.enabled: expected true or false, got 1");
   EXPECT_EQ(error_of("[storage]\nretention_days = 1.5\n"),
-            "test.toml:2:1: storage.retention_days: expected an integer in [1, 36500], got 1.5");
+            "test.toml:2:1: storage.retention_days: expected an integer in [0, 36500], got 1.5");
   EXPECT_EQ(error_of("can = 3\n"), "test.toml:1:1: can: expected a table, got 3");
   EXPECT_EQ(error_of("[filter.process]\nmap_height = 50\n"),
             "test.toml:2:1: filter.process.map_height: expected a table, got 50");
@@ -137,7 +137,7 @@ gyrocompass_error_deg = -1
 [filter.gate_sigma]
 gnss_position = "five"
 [storage]
-retention_days = 0
+retention_days = -1
 [bogus]
 )";
   const auto errors = errors_of(text);

@@ -25,7 +25,7 @@ void fill(Database& db, int n, double start_s, double step_s = 1.0) {
 TEST(Retention, ByAgeDeletesOldRowsOfEveryTableButKeepsTheNewestSnapshot) {
   TempDir dir;
   OpenResult r = open_or_create(dir / "plans.db");
-  fill(r.db, 100, 0);  // t = 0 … 99 s
+  fill(r.db, 101, 0);  // t = 0 … 100 s
   RowInserter in(r.db);
   for (int i = 0; i < 3; ++i) in.insert(test::snapshot_row(utc_s(10.0 * i), i));  // all older than the cutoff
   in.insert(FixRow{utc_s(5), FixSource::gnss, 1, 2, 3, 4, 5, 6, true, ""});
@@ -40,10 +40,12 @@ TEST(Retention, ByAgeDeletesOldRowsOfEveryTableButKeepsTheNewestSnapshot) {
     step = prune_step(r.db, policy, utc_s(100));  // cutoff t = 60 s
     ++steps;
   } while (step.more && steps < 10);
-  EXPECT_EQ(r.db.query_int("SELECT count(*) FROM track"), 40);
+  EXPECT_EQ(r.db.query_int("SELECT count(*) FROM track"), 41);
   EXPECT_EQ(r.db.query_int("SELECT min(time_us) FROM track"), to_us(utc_s(60)));
   EXPECT_EQ(r.db.query_int("SELECT count(*) FROM fixes"), 1);
-  EXPECT_EQ(r.db.query_int("SELECT count(*) FROM events"), 0);
+  // The old event went; what is left are retention's own events, one per table deleted from.
+  EXPECT_EQ(r.db.query_int("SELECT count(*) FROM events WHERE kind <> 'retention'"), 0);
+  EXPECT_EQ(r.db.query_int("SELECT count(*) FROM events WHERE kind = 'retention'"), 4);
   // The newest snapshot stays however old (a restart must still find it to say it is too old),
   // and takes its calibrations with it; calibrations themselves are never pruned.
   EXPECT_EQ(r.db.query_int("SELECT count(*) FROM snapshots"), 1);
@@ -53,6 +55,54 @@ TEST(Retention, ByAgeDeletesOldRowsOfEveryTableButKeepsTheNewestSnapshot) {
   EXPECT_EQ(r.db.query_text("PRAGMA integrity_check"), "ok");
 }
 
+TEST(Retention, EveryDeletionIsAnEventNamingTheTableTheRowsAndTheTimeRange) {
+  TempDir dir;
+  OpenResult r = open_or_create(dir / "plans.db");
+  fill(r.db, 101, 0);
+  const RetentionPolicy policy{.max_age = std::chrono::microseconds(40s)};
+  const PruneStep step = prune_step(r.db, policy, utc_s(100));
+  ASSERT_EQ(step.deletions.size(), 1u);
+  EXPECT_EQ(step.deletions[0],
+            "retention: deleted 60 track rows from " + iso8601(utc_s(0)) + " to " + iso8601(utc_s(59)) +
+                ": older than 0.000462963 d before now (" + iso8601(utc_s(100)) + "; [storage] retention_days)");
+  EXPECT_EQ(r.db.query_text("SELECT detail FROM events WHERE kind = 'retention'"), step.deletions[0]);
+  EXPECT_EQ(r.db.query_int("SELECT time_us FROM events WHERE kind = 'retention'"), to_us(utc_s(100)));
+}
+
+TEST(Retention, AgeCountsFromTheNewestTrackRowSoAnOldSessionIsKeptWhateverTheClockSays) {
+  // A session replayed from months ago, then a daemon with no track of its own: now is far later.
+  TempDir dir;
+  OpenResult r = open_or_create(dir / "plans.db");
+  fill(r.db, 3600, 0);
+  RowInserter in(r.db);
+  in.insert(FixRow{utc_s(5), FixSource::gnss, 1, 2, 3, 4, 5, 6, true, ""});
+  in.insert(EventRow{utc_s(1), EventKind::cold_start, "replayed"});
+  const RetentionPolicy policy{.max_age = std::chrono::microseconds(30 * 86400s)};
+  const PruneStep step = prune_step(r.db, policy, utc_s(169 * 86400.0));
+  EXPECT_EQ(step.deleted_rows, 0);
+  EXPECT_TRUE(step.deletions.empty());
+  EXPECT_EQ(r.db.query_int("SELECT count(*) FROM track"), 3600);
+  EXPECT_EQ(r.db.query_int("SELECT count(*) FROM fixes"), 1);
+  EXPECT_EQ(r.db.query_int("SELECT count(*) FROM events"), 1);
+  // Newer data 31 days later makes the session old: then it goes, with its event.
+  in.insert(test::track_row(0, utc_s(31 * 86400.0)));
+  while (prune_step(r.db, policy, utc_s(169 * 86400.0)).more) {
+  }
+  EXPECT_EQ(r.db.query_int("SELECT count(*) FROM track"), 1);
+  EXPECT_EQ(r.db.query_int("SELECT count(*) FROM fixes"), 0);
+  EXPECT_GE(r.db.query_int("SELECT count(*) FROM events WHERE kind = 'retention'"), 3);
+}
+
+TEST(Retention, AnEmptyTrackMeansNothingIsOld) {
+  TempDir dir;
+  OpenResult r = open_or_create(dir / "plans.db");
+  RowInserter in(r.db);
+  in.insert(EventRow{utc_s(1), EventKind::restart, "long ago"});
+  const RetentionPolicy policy{.max_age = std::chrono::microseconds(1s)};
+  EXPECT_EQ(prune_step(r.db, policy, utc_s(1e6)).deleted_rows, 0);
+  EXPECT_EQ(r.db.query_int("SELECT count(*) FROM events"), 1);
+}
+
 TEST(Retention, ALargePruneIsManySmallSteps) {
   TempDir dir;
   OpenResult r = open_or_create(dir / "plans.db");
@@ -60,16 +110,17 @@ TEST(Retention, ALargePruneIsManySmallSteps) {
   const RetentionPolicy policy{.max_age = std::chrono::microseconds(1000s), .batch_rows = 1000};
   std::vector<std::int64_t> deleted;
   for (;;) {
-    const PruneStep step = prune_step(r.db, policy, utc_s(25000));  // keeps t ≥ 24000: 1000 rows
+    // Age counts from the newest row, t = 24999: keeps t ≥ 23999, 1001 rows.
+    const PruneStep step = prune_step(r.db, policy, utc_s(25000));
     deleted.push_back(step.deleted_rows);
     EXPECT_LE(step.deleted_rows, 1000);
     if (!step.more) break;
     ASSERT_LT(deleted.size(), 100u);
   }
-  // 24 000 rows in steps of at most 1 000: 24 full steps and one that finds nothing more.
-  EXPECT_EQ(deleted.size(), 25u);
-  EXPECT_EQ(std::accumulate(deleted.begin(), deleted.end(), std::int64_t{0}), 24000);
-  EXPECT_EQ(r.db.query_int("SELECT count(*) FROM track"), 1000);
+  // 23 999 rows in steps of at most 1 000: 23 full steps and one of 999.
+  EXPECT_EQ(deleted.size(), 24u);
+  EXPECT_EQ(std::accumulate(deleted.begin(), deleted.end(), std::int64_t{0}), 23999);
+  EXPECT_EQ(r.db.query_int("SELECT count(*) FROM track"), 1001);
 }
 
 TEST(Retention, BySizeDeletesTheOldestTrackRowsUntilUnderTheLimitAndTheFileShrinks) {

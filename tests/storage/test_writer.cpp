@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <mutex>
+
 #include <thread>
 
 #include "storage/reader.hpp"
@@ -193,15 +195,32 @@ TEST(Writer, RetentionRunsBetweenCommits) {
   o.sync_interval = 20ms;
   o.retention = RetentionPolicy{.max_age = std::chrono::microseconds(100s), .batch_rows = 500};
   o.retention_interval = 10ms;
-  o.clock = [] { return utc_s(10000); };  // keeps t ≥ 9900 s
+  o.clock = [] { return utc_s(10000); };  // age counts from the newest row, t = 9999 s: keeps t ≥ 9899 s
+  std::mutex lines_mutex;
+  std::vector<std::string> lines;
+  o.on_retention = [&](const std::string& line) {
+    const std::lock_guard lock(lines_mutex);
+    lines.push_back(line);
+  };
   Writer writer(o);
   for (int i = 0; i < 5000; ++i) writer.push(test::track_row(i, utc_s(5000 + i)));
   ASSERT_TRUE(writer.flush(30s));
-  ASSERT_TRUE(eventually([&] { return Reader(path).track_count() == 100; }));
+  ASSERT_TRUE(eventually([&] { return Reader(path).track_count() == 101; }));
   const WriterStatus s = writer.status();
-  EXPECT_EQ(s.pruned_rows, 4900);
+  EXPECT_EQ(s.pruned_rows, 4899);
   EXPECT_TRUE(s.ok);
-  EXPECT_EQ(Reader(path).query_track(std::nullopt, std::nullopt, 1).rows.front().time, utc_s(9900));
+  EXPECT_EQ(Reader(path).query_track(std::nullopt, std::nullopt, 1).rows.front().time, utc_s(9899));
+  // Every step's deletion was told to the log and stored as an event.
+  ASSERT_TRUE(eventually([&] {
+    const std::lock_guard lock(lines_mutex);
+    return !lines.empty();
+  }));
+  const std::lock_guard lock(lines_mutex);
+  EXPECT_EQ(lines.front().rfind("retention: deleted 500 track rows from ", 0), 0u) << lines.front();
+  const auto events = Reader(path).query_events(std::nullopt, std::nullopt, 100);
+  ASSERT_FALSE(events.empty());
+  EXPECT_EQ(events.front().kind, EventKind::retention);
+  EXPECT_EQ(events.front().detail, lines.front());
 }
 
 }  // namespace
