@@ -169,6 +169,43 @@ Json track_json(const TrackPage& page) {
   return j;
 }
 
+namespace {
+
+Json finite_or_null(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
+
+template <typename Record, typename One>
+Json page_json(const char* key, const RecordPage<Record>& page, One one) {
+  Json items = Json::array();
+  for (const Record& r : page.items) items.push_back(one(r));
+  Json j;
+  j[key] = std::move(items);
+  j["count"] = page.items.size();
+  if (page.next_since) j["next_since"] = format_utc(*page.next_since, 6);
+  return j;
+}
+
+}  // namespace
+
+Json fix_json(const FixRecord& f) {
+  return {{"time", format_utc(f.time)},
+          {"source", f.source},
+          {"lat_deg", f.lat_deg},
+          {"lon_deg", f.lon_deg},
+          {"sigma_m", finite_or_null(f.sigma_m)},
+          {"innovation_north_m", finite_or_null(f.innovation_north_m)},
+          {"innovation_east_m", finite_or_null(f.innovation_east_m)},
+          {"test_ratio", finite_or_null(f.test_ratio)},
+          {"accepted", f.accepted},
+          {"reason", f.reason}};
+}
+
+Json event_json(const EventRecord& e) {
+  return {{"time", format_utc(e.time)}, {"kind", e.kind}, {"detail", e.detail}};
+}
+
+Json fixes_json(const FixPage& page) { return page_json("fixes", page, fix_json); }
+Json events_json(const EventPage& page) { return page_json("events", page, event_json); }
+
 Json error_json(std::string_view message) {
   Json j;
   j["error"] = message;

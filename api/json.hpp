@@ -1,4 +1,4 @@
-// The JSON documents of the API (INTERFACES.md, "HTTP/JSON API"), built from the filter's snapshot.
+// The JSON documents of the API (docs/interfaces.md, "HTTP/JSON API"), built from the filter's snapshot.
 // Pure functions: no I/O, no clock. Keys are the contract's; keys beyond it are additions (allowed
 // by the contract) and are listed with each function. Numbers that are not finite are written as
 // null.
@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "api/records.hpp"
 #include "api/track.hpp"
 #include "bus/snapshot.hpp"
 
@@ -51,6 +52,15 @@ Json track_point_json(const TrackPoint& p);
 Json track_json(const TrackPage& page);
 
 // {"error": message}
+// GET /api/v1/fixes: {"fixes": [{time, source, lat_deg, lon_deg, sigma_m, innovation_north_m,
+// innovation_east_m, test_ratio, accepted, reason}], "count", "next_since" (µs, when more follow)};
+// unknown numbers (NaN) are null.
+Json fix_json(const FixRecord& f);
+Json fixes_json(const FixPage& page);
+// GET /api/v1/events: {"events": [{time, kind, detail}], "count", "next_since"}.
+Json event_json(const EventRecord& e);
+Json events_json(const EventPage& page);
+
 Json error_json(std::string_view message);
 
 // Heading in degrees in [0, 360) from any angle in radians, also where 359.9999… would round to 360.

@@ -17,7 +17,9 @@ constexpr std::string_view kPosition = "/api/v1/position";
 constexpr std::string_view kState = "/api/v1/state";
 constexpr std::string_view kHealth = "/api/v1/health";
 constexpr std::string_view kTrack = "/api/v1/track";
-constexpr std::array<std::string_view, 4> kPaths{kPosition, kState, kHealth, kTrack};
+constexpr std::string_view kFixes = "/api/v1/fixes";
+constexpr std::string_view kEvents = "/api/v1/events";
+constexpr std::array<std::string_view, 6> kPaths{kPosition, kState, kHealth, kTrack, kFixes, kEvents};
 
 ApiReply error(int status, std::string_view message) { return {status, error_json(message), {}}; }
 
@@ -82,6 +84,21 @@ ApiReply track_reply(const ApiRequest& request, const TrackSource* track) {
   }
 }
 
+// /fixes and /events: /track's parameters, the stored records.
+ApiReply records_reply(const ApiRequest& request, const RecordSource* records) {
+  auto parsed = parse_track_query(request);
+  if (auto* bad = std::get_if<ApiReply>(&parsed)) return std::move(*bad);
+  const TrackQuery& q = std::get<TrackQuery>(parsed);
+  const bool fixes = request.path == kFixes;
+  if (!records) return error(503, std::string("no storage configured: no ") + (fixes ? "fixes" : "events"));
+  try {
+    if (fixes) return {200, fixes_json(records->query_fixes(q.since, q.until, q.limit)), {}};
+    return {200, events_json(records->query_events(q.since, q.until, q.limit)), {}};
+  } catch (const std::exception& e) {
+    return error(500, std::string(fixes ? "fixes" : "events") + " storage failed: " + e.what());
+  }
+}
+
 }  // namespace
 
 bool is_api_path(const std::string& path) {
@@ -92,10 +109,10 @@ bool is_api_path(const std::string& path) {
 }
 
 ApiReply route(const ApiRequest& request, const bus::SnapshotPublisher& publisher,
-               const TrackSource* track) {
+               const TrackSource* track, const RecordSource* records) {
   if (!is_api_path(request.path)) {
     return error(404, "no such endpoint: " + request.path +
-                          " (the API serves /api/v1/position, /state, /health and /track)");
+                          " (the API serves /api/v1/position, /state, /health, /track, /fixes and /events)");
   }
   if (request.method != "GET" && request.method != "HEAD") {
     ApiReply r = error(405, "method " + request.method + " is not allowed on " + request.path +
@@ -104,13 +121,16 @@ ApiReply route(const ApiRequest& request, const bus::SnapshotPublisher& publishe
     return r;
   }
   if (request.path == kTrack) return track_reply(request, track);
+  if (request.path == kFixes || request.path == kEvents) return records_reply(request, records);
 
   // One load of the shared pointer: the document is built from one consistent snapshot.
   const std::shared_ptr<const bus::Snapshot> s = publisher.latest();
   if (!s) return error(503, "no solution yet");
   // Until the filter has a start position there is no position to give (health says why).
   if (!s->initialised && request.path != kHealth) {
-    return error(503, "no solution yet: " + (s->problems.empty() ? std::string("starting") : s->problems.front()));
+    std::string why;
+    for (const auto& p : s->problems) why += (why.empty() ? "" : "; ") + p;
+    return error(503, "no solution yet: " + (why.empty() ? std::string("starting") : why));
   }
   if (request.path == kPosition) return {200, position_json(*s), {}};
   if (request.path == kState) return {200, state_json(*s), {}};

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "api/json.hpp"
+#include "api/records.hpp"
 #include "api/track.hpp"
 #include "bus/snapshot.hpp"
 
@@ -32,8 +33,9 @@ struct ApiReply {
 // path with another method than GET/HEAD → 405, bad /track parameters → 400 naming the parameter,
 // no snapshot yet or no track storage → 503, a failing track source → 500 with its message.
 // Only reads the publisher's shared snapshot, so it never blocks the filter thread.
+// /fixes and /events read `records` (null: 503 "no storage configured"), with /track's parameters.
 ApiReply route(const ApiRequest& request, const bus::SnapshotPublisher& publisher,
-               const TrackSource* track);
+               const TrackSource* track, const RecordSource* records = nullptr);
 
 // True for the paths the API serves (whatever the method).
 bool is_api_path(const std::string& path);

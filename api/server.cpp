@@ -45,20 +45,22 @@ struct ApiServer::Impl {
   httplib::Server http;
   const bus::SnapshotPublisher& publisher;
   const TrackSource* track;
+  const RecordSource* records;
   std::atomic<bool> listen_returned{false};
 
-  Impl(const bus::SnapshotPublisher& p, const TrackSource* t) : publisher(p), track(t) {}
+  Impl(const bus::SnapshotPublisher& p, const TrackSource* t, const RecordSource* r)
+      : publisher(p), track(t), records(r) {}
 
   void respond(const httplib::Request& req, httplib::Response& res) const {
     ApiRequest request{req.method, req.path, {}};
     request.params.assign(req.params.begin(), req.params.end());
-    send(res, route(request, publisher, track));
+    send(res, route(request, publisher, track, records));
   }
 };
 
 ApiServer::ApiServer(const ApiConfig& config, const bus::SnapshotPublisher& publisher,
-                     const TrackSource* track)
-    : config_(config), impl_(std::make_unique<Impl>(publisher, track)) {
+                     const TrackSource* track, const RecordSource* records)
+    : config_(config), impl_(std::make_unique<Impl>(publisher, track, records)) {
   Impl& impl = *impl_;
   // Every GET (and HEAD) goes to route(), which answers 404 for paths it does not serve.
   impl.http.Get(".*", [&impl](const httplib::Request& req, httplib::Response& res) {

@@ -1,12 +1,13 @@
-// The HTTP server of plansd: GET /api/v1/position, /state, /health and /track (INTERFACES.md) on
-// its own thread, answering from the filter's latest published snapshot. cpp-httplib stays inside
-// server.cpp, so including this header pulls in neither it nor OpenSSL.
+// The HTTP server of plansd: GET /api/v1/position, /state, /health, /track, /fixes and /events
+// (docs/interfaces.md) on its own thread, answering from the filter's latest published snapshot.
+// cpp-httplib stays inside server.cpp, so including this header pulls in neither it nor OpenSSL.
 #pragma once
 
 #include <memory>
 #include <string>
 #include <thread>
 
+#include "api/records.hpp"
 #include "api/track.hpp"
 #include "bus/snapshot.hpp"
 
@@ -19,9 +20,10 @@ struct ApiConfig {
 
 class ApiServer {
  public:
-  // publisher and track (null: no track storage, /track answers 503) must outlive the server.
+  // publisher, track and records (null: no storage, /track, /fixes, /events answer 503) must outlive
+  // the server.
   ApiServer(const ApiConfig& config, const bus::SnapshotPublisher& publisher,
-            const TrackSource* track = nullptr);
+            const TrackSource* track = nullptr, const RecordSource* records = nullptr);
   ~ApiServer();  // stops
   ApiServer(const ApiServer&) = delete;
   ApiServer& operator=(const ApiServer&) = delete;

@@ -1,5 +1,6 @@
 #include "daemon/core/filter_core.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
@@ -109,9 +110,23 @@ void FilterCore::on_utc(bus::BusTime t, bus::UtcTime utc) {
   config_.filter.decimal_year = decimal_year(utc);
 }
 
+void FilterCore::start_if_configured(double t_s) {
+  if (nav_) return;
+  if (config_.resume) {
+    // The stored state, as if taken gap_s before this first time.
+    nav::NavigatorState state = config_.resume->state;
+    state.time_s = t_s - config_.resume->gap_s;
+    nav_.emplace(nav::LateFixNavigator::resume(config_.filter, state, t_s, model_, map_, config_.late));
+    last_advance_s_ = t_s;
+  } else if (config_.start) {
+    start_at(t_s, *config_.start, 0.0);
+  }
+}
+
 void FilterCore::take(const bus::Measurement& m) {
   if (now_ && m.time < *now_) return;  // the Reorderer guarantees the order; a bug otherwise
   now_ = m.time;
+  if (!first_) first_ = m.time;
   const bool rejected = std::holds_alternative<bus::Rejected>(m.payload);
   if (!m.counts_as_frame) {
     if (!rejected) count_good(bus::sensor_of(m.payload), m.time);  // the same frame: its time only
@@ -122,13 +137,7 @@ void FilterCore::take(const bus::Measurement& m) {
   }
   if (const auto fault = fault_flag(m.payload)) flagged(bus::sensor_of(m.payload), *fault, m.time);
   const double t_s = bus::seconds(m.time);
-  if (!nav_ && config_.resume) {
-    // The stored state, as if taken gap_s before this first measurement.
-    nav::NavigatorState state = config_.resume->state;
-    state.time_s = t_s - config_.resume->gap_s;
-    nav_.emplace(nav::LateFixNavigator::resume(config_.filter, state, t_s, model_, map_, config_.late));
-    last_advance_s_ = t_s;
-  }
+  start_if_configured(t_s);
   dispatch(t_s, m.payload);
   // Without odometer readings the filter is still advanced (and the odometer's silence noticed).
   if (nav_ && t_s - last_advance_s_ >= kSilentAdvance_s) {
@@ -142,6 +151,8 @@ void FilterCore::take(const bus::Measurement& m) {
 void FilterCore::advance(bus::BusTime t) {
   if (now_ && t <= *now_) return;
   now_ = t;
+  if (!first_) first_ = t;
+  start_if_configured(bus::seconds(t));
   // Only when the odometer has fallen silent: between its readings the filter is advanced by them.
   if (nav_ && bus::seconds(t) - last_advance_s_ >= kSilentAdvance_s) {
     nav_->on_time(bus::seconds(t));
@@ -214,10 +225,7 @@ void FilterCore::dispatch(double t_s, const bus::Payload& p) {
   std::visit(
       Overloaded{
           [&](const bus::OdometerSample& o) {
-            if (!nav_) {
-              if (!config_.start) return;
-              start_at(t_s, *config_.start, 0.0);
-            }
+            if (!nav_) return;  // no start position yet: waiting for a fix
             std::optional<double> pitch;
             if (attitude_ && !attitude_->fault && attitude_time_ &&
                 t_s - bus::seconds(*attitude_time_) <= kAttitudeMaxAge_s) {
@@ -298,14 +306,36 @@ bus::Health FilterCore::assess(std::vector<std::string>& problems) const {
     problems.push_back(std::move(why));
   };
   for (const auto& p : external_.problems) worse(external_.health, p);
-  if (!nav_) {
-    worse(bus::Health::fault, config_.start || config_.resume ? "waiting for the odometer"
-                                                              : "no start position: waiting for a fix");
-    return h;
+  if (!nav_) worse(bus::Health::fault, "no start position: waiting for a fix");
+  // A configured sensor never heard, once it has had its timeout to speak.
+  for (const bus::SensorId id : config_.expected) {
+    if (health_[static_cast<std::size_t>(id)].last_good || !now_ || !first_) continue;
+    const nav::Sensor watched = id == bus::SensorId::odometer ? nav::Sensor::odometer
+                                : id == bus::SensorId::gyro   ? nav::Sensor::gyro
+                                : id == bus::SensorId::baro   ? nav::Sensor::baro
+                                : id == bus::SensorId::receiver ? nav::Sensor::gnss
+                                                                : nav::Sensor::magnetic;
+    if (bus::seconds(*now_) - bus::seconds(*first_) <= config_.filter.sensor_timeout_s[static_cast<std::size_t>(watched)]) {
+      continue;
+    }
+    const bool needed = id == bus::SensorId::odometer || id == bus::SensorId::gyro;
+    worse(needed ? bus::Health::fault : bus::Health::degraded, std::string(bus::name(id)) + ": never heard");
   }
+  if (!nav_) return h;
   const auto& s = nav_->status();
-  if (s.sensors[static_cast<int>(nav::Sensor::odometer)].stale) worse(bus::Health::fault, "odometer silent");
-  if (s.sensors[static_cast<int>(nav::Sensor::gyro)].stale) worse(bus::Health::fault, "gyro silent");
+  // Silent after being heard (never heard is said above, for a configured sensor).
+  for (const auto& [sensor, id] : {std::pair{nav::Sensor::odometer, bus::SensorId::odometer},
+                                  std::pair{nav::Sensor::gyro, bus::SensorId::gyro}}) {
+    const auto& in = s.sensors[static_cast<std::size_t>(sensor)];
+    if (!in.stale) continue;
+    if (!in.last_s) {
+      if (std::find(config_.expected.begin(), config_.expected.end(), id) == config_.expected.end()) {
+        worse(bus::Health::fault, std::string(bus::name(id)) + ": never heard");
+      }
+      continue;
+    }
+    worse(bus::Health::fault, std::string(bus::name(id)) + " silent");
+  }
   if (!s.gyro_settled) worse(bus::Health::degraded, "gyrocompass settling");
   if (!s.heading_initialised) worse(bus::Health::degraded, "heading not yet initialised");
   if (s.magnetic_deweighted) worse(bus::Health::degraded, "horizontal field too weak: magnetic heading not used");
@@ -330,6 +360,9 @@ std::shared_ptr<const bus::Snapshot> FilterCore::snapshot() const {
     o.errors = h.errors;
     if (h.last_good && now_) o.last_age_s = bus::seconds(*now_) - bus::seconds(*h.last_good);
     o.rate_hz = static_cast<double>(h.recent.size()) / kRateWindow_s;
+  }
+  if (!nav_) {
+    for (auto& in : s->navigator.sensors) in.stale = true;  // not heard by a filter: none is fresh
   }
   if (nav_) {
     s->initialised = true;

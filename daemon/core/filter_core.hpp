@@ -10,6 +10,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "bus/measurement.hpp"
 #include "bus/snapshot.hpp"
@@ -20,9 +21,15 @@ namespace plans::daemon {
 struct CoreConfig {
   nav::NavigatorConfig filter;
   nav::LateFixConfig late;
-  // Where the vehicle starts (an operator's entry or a stored state). Without it the filter starts at
-  // the first GNSS or Transit-type fix.
+  // Where the vehicle starts (an operator's entry). The filter starts there at once (the first
+  // measurement, or live the first tick of the clock without one); without it, at the first GNSS or
+  // Transit-type fix.
   std::optional<geodesy::Position> start;
+  // The sensors the configuration says are connected (plansd: with [can] enabled the odometer, gyro,
+  // flux valve and barometer; with a [receiver] device the receiver). One never heard for longer
+  // than its timeout (NavigatorConfig::sensor_timeout_s) is a problem: "gyro: never heard", a
+  // fault for the odometer and gyro, degraded for the others. MAG3 and ATTITUDE are optional.
+  std::vector<bus::SensorId> expected;
   double publish_interval_s = 0.1;  // snapshots, bus time
   double track_interval_s = 1.0;    // track points, bus time
   // A stored state to resume from (storage's decision), gap_s after it was taken: the filter
@@ -108,6 +115,8 @@ class FilterCore {
   void count_good(bus::SensorId s, bus::BusTime t);
   void dispatch(double t_s, const bus::Payload& p);
   void start_at(double t_s, const geodesy::Position& p, double sigma_m);
+  // The configured start position or the stored state, at the first time seen.
+  void start_if_configured(double t_s);
   std::optional<bus::UtcTime> utc_at(bus::BusTime t) const;
   void on_utc(bus::BusTime t, bus::UtcTime utc);
   void emit(bus::BusTime t);
@@ -138,7 +147,7 @@ class FilterCore {
   std::optional<nav::LateFixNavigator> nav_;
   std::array<Health, bus::kSensorIds> health_{};
   bus::BusStats bus_stats_;
-  std::optional<bus::BusTime> now_;
+  std::optional<bus::BusTime> now_, first_;  // the latest and the first time seen
   std::optional<std::chrono::microseconds> utc_offset_, utc_fallback_;  // UTC − bus time
   std::optional<bus::AttitudeSample> attitude_;
   std::optional<bus::BusTime> attitude_time_;

@@ -40,7 +40,28 @@ std::string format_nmea_log_line(std::chrono::microseconds since_epoch, std::str
   return prefix + std::string(sentence);
 }
 
+std::uint64_t LogFindings::refused_total() const {
+  std::uint64_t n = 0;
+  for (const auto& [reason, count] : refused) n += count;
+  return n;
+}
+
+std::uint64_t LogFindings::rejected_total() const {
+  std::uint64_t n = 0;
+  for (const auto& [reason, count] : rejected) n += count;
+  return n;
+}
+
 namespace {
+
+// Counts a finding by reason and names the first few lines of each file and kind.
+void note(std::map<std::string, std::uint64_t>& counts, std::vector<std::string>& named, std::size_t& named_here,
+          const std::string& file, long line, const std::string& reason, const std::string& detail) {
+  ++counts[reason];
+  if (named_here++ < kNamedLines) {
+    named.push_back(file + ":" + std::to_string(line) + ": " + reason + (detail.empty() ? "" : ": " + detail));
+  }
+}
 
 // Reads one log's lines in order, keeping the next timestamped one at hand for the merge.
 class LogCursor {
@@ -49,19 +70,26 @@ class LogCursor {
       : in_(path), name_(path.filename().string()), can_(can), result_(&result) {
     advance();
   }
-  bool open() const { return static_cast<bool>(in_) || next_.has_value(); }
   bool has() const { return next_.has_value(); }
   bus::BusTime time() const { return next_->time; }
   struct Item {
     bus::BusTime time;
     std::optional<can::RawFrame> frame;
     std::string sentence;
+    long line = 0;
   };
   Item take() {
     Item i = std::move(*next_);
     next_.reset();
     advance();
     return i;
+  }
+  const std::string& name() const { return name_; }
+  void refuse(long line, const std::string& reason, const std::string& detail) {
+    note(result_->findings[name_].refused, result_->bad_lines, refused_named_, name_, line, reason, detail);
+  }
+  void reject(long line, const std::string& reason, const std::string& detail) {
+    note(result_->findings[name_].rejected, result_->rejected_lines, rejected_named_, name_, line, reason, detail);
   }
 
  private:
@@ -74,18 +102,18 @@ class LogCursor {
         ++result_->can_lines;
         const auto r = can::parse_candump_line(line);
         if (!r.ok()) {
-          result_->bad_lines.push_back(name_ + ":" + std::to_string(number_) + ": " + r.error());
+          refuse(number_, "unreadable candump line", r.error());
           continue;
         }
-        next_ = Item{bus::BusTime(r.record().time.time_since_epoch()), r.record().frame, {}};
+        next_ = Item{bus::BusTime(r.record().time.time_since_epoch()), r.record().frame, {}, number_};
       } else {
         ++result_->nmea_lines;
         auto r = parse_nmea_log_line(line);
         if (!r) {
-          result_->bad_lines.push_back(name_ + ":" + std::to_string(number_) + ": no (seconds.microseconds) prefix");
+          refuse(number_, "no (seconds.microseconds) prefix", "");
           continue;
         }
-        next_ = Item{r->time, std::nullopt, std::move(r->sentence)};
+        next_ = Item{r->time, std::nullopt, std::move(r->sentence), number_};
       }
     }
   }
@@ -95,7 +123,14 @@ class LogCursor {
   ReplayResult* result_;
   std::optional<Item> next_;
   long number_ = 0;
+  std::size_t refused_named_ = 0, rejected_named_ = 0;
 };
+
+std::string seconds_text(double s) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.6f s", s);
+  return buf;
+}
 
 }  // namespace
 
@@ -127,13 +162,27 @@ ReplayResult replay(const ReplayOptions& o) {
   while (can_log.has() || nmea_log.has()) {
     // The earlier line first; on a tie the CAN frame (the order candump and the merge both keep).
     const bool take_can = can_log.has() && (!nmea_log.has() || can_log.time() <= nmea_log.time());
-    auto item = (take_can ? can_log : nmea_log).take();
+    LogCursor& from = take_can ? can_log : nmea_log;
+    auto item = from.take();
+    // The merge keeps time order, so only a line earlier than its own file's previous ones lands
+    // before the latest accepted time; within the reorder window that is ordinary jitter.
+    if (last && item.time + o.reorder_window < *last) {
+      from.refuse(item.line, "timestamp goes back", seconds_text(bus::seconds(*last) - bus::seconds(item.time)) +
+                                                        " before the session's latest accepted line");
+      continue;
+    }
     if (!first) first = item.time;
-    last = item.time;
+    if (!last || item.time > *last) last = item.time;
     if (item.frame) {
       can_in.frame(item.time, *item.frame, decoded);
     } else {
       nmea_in.line(item.time, item.sentence, decoded);
+    }
+    for (const auto& m : decoded) {
+      if (const auto* r = std::get_if<bus::Rejected>(&m.payload); r && !r->counter_only) {
+        const auto colon = r->cause.find(':');
+        from.reject(item.line, r->cause.substr(0, colon), colon == std::string::npos ? "" : r->cause.substr(colon + 2));
+      }
     }
     for (auto& m : decoded) reorder.add(std::move(m));
     decoded.clear();

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -30,18 +31,38 @@ struct ReplayOptions {
   FilterCore::EventSink on_event;  // mode changes, DG resets, sensor faults and recoveries
 };
 
+// What a replay refused or saw rejected in one log file, by reason.
+struct LogFindings {
+  std::map<std::string, std::uint64_t> refused;   // unreadable lines and refused timestamps, by reason
+  std::map<std::string, std::uint64_t> rejected;  // read, but the decoder rejected the frame or sentence
+  std::uint64_t refused_total() const;
+  std::uint64_t rejected_total() const;
+};
+
 struct ReplayResult {
-  std::uint64_t can_lines = 0, nmea_lines = 0;
-  std::vector<std::string> bad_lines;  // "can.log:12: ..." — unreadable lines, skipped
+  std::uint64_t can_lines = 0, nmea_lines = 0;  // timestamped lines read (blank and comment lines not)
+  // "can.log:12: ..." — the first kNamedLines refused lines of each file (unreadable, or a timestamp
+  // refused), each skipped; every one is counted in `findings`.
+  std::vector<std::string> bad_lines;
+  // The first kNamedLines lines of each file whose frame or sentence the decoder rejected (bad CRC,
+  // length, checksum, syntax): traffic as it was recorded, used as the live daemon would have.
+  std::vector<std::string> rejected_lines;
+  std::map<std::string, LogFindings> findings;  // by file name ("can.log", "nmea.log")
   std::uint64_t measurements = 0;
-  double session_s = 0;  // recorded time from the first line to the last
+  // Recorded time from the first accepted line to the last (refused lines do not count).
+  double session_s = 0;
   double wall_s = 0;
   std::shared_ptr<const bus::Snapshot> final_snapshot;
   can::CanStats can_stats;
   nmea::FramerCounters nmea_counters;
 };
 
-// Throws std::runtime_error naming the file when neither log can be opened.
+inline constexpr std::size_t kNamedLines = 5;  // lines named per file and kind; the rest only counted
+
+// A line whose timestamp lies more than the reorder window before the latest accepted line of the
+// session is refused ("timestamp goes back"): the live daemon could never have received it so,
+// and the filter would drop it as late. Unreadable lines (no timestamp, malformed frame or prefix)
+// are refused too. Throws std::runtime_error naming the file when neither log can be opened.
 ReplayResult replay(const ReplayOptions& options);
 
 // One nmea.log line: "(seconds.micro) SENTENCE". nullopt if it has no valid prefix.

@@ -32,7 +32,12 @@ std::chrono::microseconds utc_now() {
 }
 
 std::string status_line(const bus::Snapshot* s) {
-  if (s == nullptr || !s->initialised) return "waiting for a start position";
+  if (s == nullptr) return "not started";
+  if (!s->initialised) {
+    std::string line = "not navigating";
+    for (std::size_t i = 0; i < s->problems.size(); ++i) line += (i == 0 ? ": " : "; ") + s->problems[i];
+    return line;
+  }
   char buf[160];
   std::snprintf(buf, sizeof buf, "%s: %.5f %.5f, heading %.1f deg, %.1f km/h, sigma %.0f m",
                 std::string(bus::name(s->health)).c_str(), s->solution.position.lat_rad / deg,
@@ -193,7 +198,7 @@ int run_live(const config::DaemonConfig& c, daemon::Logger& log, const Reload& r
   std::unique_ptr<api::ApiServer> server;
   if (c.api.enabled) {
     server = std::make_unique<api::ApiServer>(api::ApiConfig{c.api.listen.host, c.api.listen.port}, publisher,
-                                              &storage);
+                                              &storage, &storage.records());
     server->start();
     log.info("API listening on " + config::format_listen_address(c.api.listen) + " (port " +
              std::to_string(server->port()) + ")");
@@ -233,14 +238,28 @@ int run_live(const config::DaemonConfig& c, daemon::Logger& log, const Reload& r
     {
       auto [health, problems, state] = storage.health(log);
       bus::External e{health, std::move(problems), std::move(state), {}};
+      // A link that is not up is a problem of its own (the sensors behind it fall silent too).
+      auto link_down = [&e](std::string why) {
+        e.problems.push_back(std::move(why));
+        if (e.health == bus::Health::ok) e.health = bus::Health::degraded;
+      };
       if (can) {
         const auto st = can->stats();
-        e.links.can = {std::string(socketcan::to_string(can->status().state)), st.connects, st.losses, st.drops, 0};
+        const auto status = can->status();
+        e.links.can = {std::string(socketcan::to_string(status.state)), st.connects, st.losses, st.drops, 0};
+        if (status.state != socketcan::LinkState::up) {
+          link_down("CAN " + status.interface + " " + std::string(socketcan::to_string(status.state)) +
+                    (status.reason.empty() ? "" : ": " + status.reason));
+        }
       }
       if (receiver) {
         const auto st = receiver->stats();
         e.links.receiver = {std::string(serial::to_string(receiver->state())), st.connects,
                             st.read_errors + st.write_errors, 0, st.write_drops};
+        if (receiver->state() != serial::LinkState::connected) {
+          link_down("receiver " + running.receiver.device + " " +
+                    std::string(serial::to_string(receiver->state())));
+        }
       }
       filter.set_external(std::move(e));
     }

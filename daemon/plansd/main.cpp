@@ -19,7 +19,7 @@
 namespace {
 
 constexpr const char* kUsage = R"(usage: plansd [--config FILE] [--record DIR] [--listen HOST:PORT] [--db FILE]
-       plansd --replay DIR [--config FILE] [--db FILE] [--track-csv FILE]
+       plansd --replay DIR [--config FILE] [--db FILE] [--track-csv FILE] [--lenient]
        plansd --check-config FILE
        plansd --print-config [--config FILE]
 
@@ -35,8 +35,14 @@ extended Kalman filter; the solution is served over HTTP/JSON (default 127.0.0.1
                       /var/lib/plans/plans.db); with --replay the session is stored in it
   --replay DIR        run a recorded session (DIR/can.log, DIR/nmea.log; DIR/session.toml is read as
                       the configuration when --config is not given) as fast as the CPU allows, then
-                      exit; prints a summary on stderr
-  --track-csv FILE    with --replay: write the fused 1 Hz track as CSV ("-" for stdout)
+                      exit; prints a summary on stderr: lines read and refused per file and
+                      reason (the first 5 of each named with their line numbers), frames and
+                      sentences the decoders rejected, and the session time of the accepted lines.
+                      A line is refused when it cannot be read (timestamp, frame, prefix) or its
+                      timestamp goes back by more than [bus] reorder_window_s; exit status 1 then
+  --lenient           with --replay: exit 0 even when lines were refused (still reported)
+  --track-csv FILE    with --replay: write the fused 1 Hz track as CSV ("-" for stdout), one row per
+                      track point once the session has given UTC (docs/interfaces.md, "Track CSV")
   --check-config FILE validate the configuration and exit (0 valid, 1 invalid: every error listed)
   --print-config      print the effective configuration as TOML and exit
   --help, --version
@@ -45,13 +51,15 @@ Signals: SIGTERM/SIGINT stop gracefully; SIGHUP reads the configuration again an
 change while running ([log] level, [receiver] aiding, [record] dir; the recording's files are
 reopened, for logrotate); other changes are logged as needing a restart.
 Logs go to stderr with syslog priority prefixes (journald shows the levels).
-Exit status: 0 done, 1 failed (bad configuration, data or input), 2 bad usage.
+Exit status: 0 done, 1 failed (bad configuration, data or input; with --replay also a refused
+line), 2 bad usage.
 )";
 
 struct Options {
   std::optional<std::filesystem::path> config, record, replay, track_csv, check, db;
   std::optional<std::string> listen;
   bool print_config = false;
+  bool lenient = false;
 };
 
 class UsageError : public std::runtime_error {
@@ -66,8 +74,8 @@ Options parse(const std::vector<std::string>& args) {
       {"--track-csv", &Options::track_csv}, {"--check-config", &Options::check}, {"--db", &Options::db}};
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
-    if (a == "--print-config") {
-      o.print_config = true;
+    if (a == "--print-config" || a == "--lenient") {
+      (a == "--lenient" ? o.lenient : o.print_config) = true;
       continue;
     }
     const bool is_listen = a == "--listen";
@@ -82,6 +90,7 @@ Options parse(const std::vector<std::string>& args) {
     }
   }
   if (o.track_csv && !o.replay) throw UsageError("--track-csv needs --replay");
+  if (o.lenient && !o.replay) throw UsageError("--lenient needs --replay");
   if (o.check && (o.replay || o.record || o.print_config)) throw UsageError("--check-config stands alone");
   if (o.replay && o.record) throw UsageError("--record and --replay exclude each other");
   return o;
@@ -123,9 +132,10 @@ int replay(const Options& o, const plans::config::DaemonConfig& c, plans::daemon
   ro.map = &data->map;
   // With --db the session is also stored, as plansd would have stored it live.
   std::unique_ptr<plansd::Persistence> storage;
-  if (o.db) storage = std::make_unique<plansd::Persistence>(c, ro.core, log);
+  if (o.db) storage = std::make_unique<plansd::Persistence>(c, ro.core, log, plansd::RecordClock::session);
   ro.on_track = [csv, &storage](const daemon::TrackPoint& p) {
-    if (csv) *csv << daemon::track_csv_line(p) << "\n";
+    // Before the session gives UTC a point has no time: the CSV, like the track table, starts at UTC.
+    if (csv && p.time) *csv << daemon::track_csv_line(p) << "\n";
     if (storage) storage->track(p);
   };
   if (storage) {
@@ -134,16 +144,35 @@ int replay(const Options& o, const plans::config::DaemonConfig& c, plans::daemon
   auto journal = plansd::journal(storage.get(), log);
   ro.on_fix = std::move(journal.on_fix);
   ro.on_event = std::move(journal.on_event);
+  if (storage) storage->restart(std::string("plansd ") + PLANS_VERSION + " replay of " + o.replay->string() + " started");
   const auto r = daemon::replay(ro);
+  if (storage) storage->restart("replay of " + o.replay->string() + " finished");
   if (storage && !storage->flush()) log.warning("storage: not everything could be written");
   if (csv) csv->flush();
-  for (const auto& bad : r.bad_lines) log.warning(bad);
+  for (const auto& bad : r.bad_lines) log.warning("refused " + bad);
+  for (const auto& bad : r.rejected_lines) log.notice("rejected by the decoder: " + bad);
+  std::uint64_t refused = 0;
+  for (const auto& [log_name, f] : r.findings) {
+    refused += f.refused_total();
+    auto list = [&log_name = log_name](const char* what, const std::map<std::string, std::uint64_t>& by_reason, std::uint64_t total) {
+      std::string line = log_name + ": " + std::to_string(total) + " line" + (total == 1 ? "" : "s") + " " + what + " (";
+      bool first = true;
+      for (const auto& [reason, count] : by_reason) {
+        line += (first ? "" : ", ") + std::to_string(count) + " " + reason;
+        first = false;
+      }
+      return line + ")";
+    };
+    if (f.refused_total() > 0) log.warning(list("refused", f.refused, f.refused_total()));
+    if (f.rejected_total() > 0) log.notice(list("rejected by the decoder", f.rejected, f.rejected_total()));
+  }
   char summary[320];
   std::snprintf(summary, sizeof summary,
-                "replayed %s: %llu CAN frames, %llu NMEA lines, %.0f s of session in %.2f s (%.0fx real time)",
+                "replayed %s: %llu CAN frames, %llu NMEA lines read, %llu refused; %.0f s of session in %.2f s "
+                "(%.0fx real time)",
                 o.replay->string().c_str(), static_cast<unsigned long long>(r.can_lines),
-                static_cast<unsigned long long>(r.nmea_lines), r.session_s, r.wall_s,
-                r.wall_s > 0 ? r.session_s / r.wall_s : 0.0);
+                static_cast<unsigned long long>(r.nmea_lines), static_cast<unsigned long long>(refused), r.session_s,
+                r.wall_s, r.wall_s > 0 ? r.session_s / r.wall_s : 0.0);
   log.notice(summary);
   if (r.final_snapshot && r.final_snapshot->initialised) {
     const auto& s = *r.final_snapshot;
@@ -154,6 +183,11 @@ int replay(const Options& o, const plans::config::DaemonConfig& c, plans::daemon
     log.notice(summary);
   } else {
     log.warning("the filter never started: no start position in the configuration and no fix in the session");
+  }
+  if (refused > 0 && !o.lenient) {
+    log.err("plansd: " + std::to_string(refused) + " line" + (refused == 1 ? " was" : "s were") +
+            " refused (listed above): exit status 1 (--lenient accepts them)");
+    return 1;
   }
   return 0;
 }

@@ -70,8 +70,9 @@ std::vector<AppliedCalibration> apply_calibrations(const storage::Reader& reader
   return applied;
 }
 
-Persistence::Persistence(const config::DaemonConfig& c, daemon::CoreConfig& core, daemon::Logger& log)
-    : path_(c.storage.database), vehicle_(vehicle_id()), fingerprint_(config_fingerprint(c)) {
+Persistence::Persistence(const config::DaemonConfig& c, daemon::CoreConfig& core, daemon::Logger& log,
+                         RecordClock clock)
+    : path_(c.storage.database), vehicle_(vehicle_id()), fingerprint_(config_fingerprint(c)), clock_(clock) {
   std::error_code ec;
   std::filesystem::create_directories(path_.parent_path().empty() ? "." : path_.parent_path(), ec);
   storage::OpenOptions open;
@@ -124,7 +125,9 @@ Persistence::Persistence(const config::DaemonConfig& c, daemon::CoreConfig& core
   w.open = open;
   w.open.quick_check = false;  // just checked
   storage::RetentionPolicy retention;
-  retention.max_age = std::chrono::microseconds(static_cast<std::int64_t>(c.storage.retention_days) * 86400LL * 1000000LL);
+  if (c.storage.retention_days > 0) {
+    retention.max_age = std::chrono::microseconds(static_cast<std::int64_t>(c.storage.retention_days) * 86400LL * 1000000LL);
+  }
   retention.max_bytes = static_cast<std::uint64_t>(c.storage.retention_max_mb) * 1024ULL * 1024ULL;
   w.retention = retention;
   // Retention's "now" is the newest track time stored (the receiver's UTC), so a replayed session
@@ -135,16 +138,45 @@ Persistence::Persistence(const config::DaemonConfig& c, daemon::CoreConfig& core
     return us != kNoTrack ? storage::from_us(us)
                           : std::chrono::floor<std::chrono::microseconds>(std::chrono::system_clock::now());
   };
+  w.on_retention = [&log](const std::string& what) { log.notice("storage: " + what); };
   writer_ = std::make_unique<storage::Writer>(w);
-  writer_->push(storage::EventRow{now, decision.resume ? storage::EventKind::resume : storage::EventKind::cold_start,
-                                  decision.message});
+  record(std::nullopt, decision.resume ? storage::EventKind::resume : storage::EventKind::cold_start, decision.message);
   for (const auto& applied : calibrations) {
-    writer_->push(storage::EventRow{now, storage::EventKind::calibration, "applied: " + applied.description});
+    record(std::nullopt, storage::EventKind::calibration, "applied: " + applied.description);
   }
+}
+
+void Persistence::record(std::optional<storage::UtcTime> when, storage::EventKind kind, std::string detail) {
+  if (clock_ == RecordClock::live) {
+    writer_->push(storage::EventRow{when ? *when : std::chrono::floor<std::chrono::microseconds>(std::chrono::system_clock::now()),
+                                    kind, std::move(detail)});
+    return;
+  }
+  if (when) seen_utc(*when);
+  const std::lock_guard lock(session_mutex_);
+  if (!session_utc_) {
+    held_.push_back(storage::EventRow{{}, kind, std::move(detail)});
+    return;
+  }
+  writer_->push(storage::EventRow{when ? *when : *session_utc_, kind, std::move(detail)});
+}
+
+void Persistence::seen_utc(storage::UtcTime t) {
+  if (clock_ != RecordClock::session) return;
+  const std::lock_guard lock(session_mutex_);
+  const bool first = !session_utc_;
+  if (first || t > *session_utc_) session_utc_ = t;
+  if (!first) return;
+  for (auto& e : held_) {
+    e.time = t;
+    writer_->push(std::move(e));
+  }
+  held_.clear();
 }
 
 void Persistence::fix(const nav::FixReport& f, std::optional<bus::UtcTime> utc) {
   if (!utc) return;  // the fixes are keyed by UTC
+  seen_utc(*utc);
   storage::FixRow r;
   r.time = *utc;
   r.source = f.type == nav::Fusion::transit ? storage::FixSource::transit : storage::FixSource::gnss;
@@ -165,20 +197,17 @@ void Persistence::event(const daemon::CoreEvent& e) {
     case daemon::CoreEventKind::sensor_fault: kind = storage::EventKind::sensor_fault; break;
     case daemon::CoreEventKind::sensor_recovery: kind = storage::EventKind::sensor_recovery; break;
   }
-  // Before the receiver gives UTC the event is stamped with the system's clock.
-  const auto when = e.time ? *e.time : std::chrono::floor<std::chrono::microseconds>(std::chrono::system_clock::now());
-  writer_->push(storage::EventRow{when, kind, e.detail});
+  // Before the receiver gives UTC: the system's clock live, the session's first UTC in a replay.
+  record(e.time, kind, e.detail);
 }
 
-void Persistence::restart(const std::string& detail) {
-  writer_->push(storage::EventRow{std::chrono::floor<std::chrono::microseconds>(std::chrono::system_clock::now()),
-                                  storage::EventKind::restart, detail});
-}
+void Persistence::restart(const std::string& detail) { record(std::nullopt, storage::EventKind::restart, detail); }
 
 Persistence::~Persistence() = default;
 
 void Persistence::track(const daemon::TrackPoint& p) {
   if (!p.time) return;  // no UTC yet: the track is keyed by time
+  seen_utc(*p.time);
   storage::TrackRow r;
   r.time = *p.time;
   r.lat_deg = p.lat_deg, r.lon_deg = p.lon_deg, r.height_m = p.height_m;
@@ -195,6 +224,7 @@ void Persistence::track(const daemon::TrackPoint& p) {
 
 void Persistence::state(const nav::NavigatorState& s, std::optional<bus::UtcTime> utc) {
   if (!utc) return;
+  seen_utc(*utc);
   storage::SnapshotRow r;
   r.time = *utc;
   r.vehicle_id = vehicle_;
@@ -244,19 +274,24 @@ std::tuple<bus::Health, std::vector<std::string>, std::string> Persistence::heal
   return {health, std::move(problems), std::move(state)};
 }
 
-bool Persistence::flush() { return writer_->flush(); }
+bool Persistence::flush() {
+  {
+    // A session that never gave UTC: its events keep the system clock, and say so.
+    const std::lock_guard lock(session_mutex_);
+    const auto now = std::chrono::floor<std::chrono::microseconds>(std::chrono::system_clock::now());
+    for (auto& e : held_) {
+      e.time = now;
+      e.detail += " (the session gave no UTC: stamped with the system clock)";
+      writer_->push(std::move(e));
+    }
+    held_.clear();
+  }
+  return writer_->flush();
+}
 
 api::TrackPage Persistence::query(std::optional<bus::UtcTime> since, std::optional<bus::UtcTime> until,
                                   int limit) const {
-  const storage::Reader reader(path_);
-  const auto page = reader.query_track(since, until, limit);
-  api::TrackPage out;
-  for (const auto& r : page.rows) {
-    out.points.push_back({r.time, r.lat_deg, r.lon_deg, r.height_m, r.heading_deg, r.speed_mps, r.sigma_north_m,
-                          r.sigma_east_m});
-  }
-  out.next_since = page.next_since;
-  return out;
+  return records_.query(since, until, limit);
 }
 
 }  // namespace plans::plansd

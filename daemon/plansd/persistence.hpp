@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 
@@ -17,14 +18,22 @@
 #include "daemon/core/log.hpp"
 #include "storage/reader.hpp"
 #include "storage/writer.hpp"
+#include "tools/records/stored_records.hpp"
 
 namespace plans::plansd {
+
+// Which clock the rows' times are on. live: the receiver's UTC, and the system clock for what comes
+// before it (start-up events, events before the first UTC). session (a replay): the session's UTC
+// only; what comes before the session's first UTC is stamped with that first UTC, so every row of a
+// replayed session lies inside the session's time.
+enum class RecordClock { live, session };
 
 class Persistence : public api::TrackSource {
  public:
   // Opens or creates the database (throws storage::UnusableDatabase with a clear message when it is
   // refused), decides the start (resume or cold start, written into core), starts the writer.
-  Persistence(const config::DaemonConfig& config, daemon::CoreConfig& core, daemon::Logger& log);
+  Persistence(const config::DaemonConfig& config, daemon::CoreConfig& core, daemon::Logger& log,
+              RecordClock clock = RecordClock::live);
   ~Persistence() override;
 
   void track(const daemon::TrackPoint& p);
@@ -41,9 +50,12 @@ class Persistence : public api::TrackSource {
   bool flush();
   api::TrackPage query(std::optional<bus::UtcTime> since, std::optional<bus::UtcTime> until,
                        int limit) const override;
+  // The stored fixes and events, for the API's /fixes and /events.
+  const records::StoredRecords& records() const { return records_; }
 
  private:
   std::filesystem::path path_;
+  records::StoredRecords records_{path_};
   std::string vehicle_, fingerprint_;
   std::vector<storage::CalibrationRow> in_use_;
   static constexpr std::int64_t kNoTrack = std::numeric_limits<std::int64_t>::min();
@@ -52,6 +64,14 @@ class Persistence : public api::TrackSource {
   std::uint64_t recreations_seen_ = 0;
   std::optional<std::chrono::steady_clock::time_point> recreated_at_;
   std::string recreated_why_;
+  // An event for the record: stamped now (live) or held until the session's first UTC (session).
+  void record(std::optional<storage::UtcTime> when, storage::EventKind kind, std::string detail);
+  void seen_utc(storage::UtcTime t);  // session clock: the first UTC releases the held events
+
+  RecordClock clock_;
+  std::mutex session_mutex_;
+  std::optional<storage::UtcTime> session_utc_;  // the latest session UTC seen
+  std::vector<storage::EventRow> held_;          // events before the session's first UTC
   std::unique_ptr<storage::Writer> writer_;  // last: its thread calls the clock above
 };
 

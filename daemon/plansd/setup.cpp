@@ -11,6 +11,12 @@ daemon::CoreConfig core_config(const config::DaemonConfig& c) {
   core.start = c.filter.start;
   core.track_interval_s = c.storage.track_interval_s;
   core.state_interval_s = c.storage.snapshot_interval_s;
+  // The sensors the integrator's guide (docs/interfaces.md) lists as needed; MAG3 and ATTITUDE are
+  // optional (a strapdown magnetometer instead of, or beside, the flux valve).
+  if (c.can.enabled) {
+    core.expected = {bus::SensorId::odometer, bus::SensorId::gyro, bus::SensorId::fluxvalve, bus::SensorId::baro};
+  }
+  if (!c.receiver.device.empty()) core.expected.push_back(bus::SensorId::receiver);
   return core;
 }
 

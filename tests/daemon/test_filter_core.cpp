@@ -73,6 +73,36 @@ TEST(FilterCore, WithoutAStartItWaitsForTheFirstGnssFix) {
   EXPECT_NEAR(d.core.snapshot()->solution.position.lat_rad / deg, 70.0, 1e-3);
 }
 
+TEST(FilterCore, AConfiguredStartPositionStartsTheFilterWithoutAnyOdometerReading) {
+  // Live with the CAN bus silent: only the clock moves (FilterThread's advance).
+  Drive d;
+  d.core.advance(bus::bus_time(d.t));
+  ASSERT_TRUE(d.core.initialised());
+  const auto s = d.core.snapshot();
+  EXPECT_TRUE(s->initialised);
+  EXPECT_NEAR(s->solution.position.lat_rad / deg, 65.0, 1e-9);
+  for (const auto& p : s->problems) EXPECT_EQ(p.find("waiting"), std::string::npos) << p;
+}
+
+TEST(FilterCore, AConfiguredSensorNeverHeardIsAProblemAndEveryReasonIsListed) {
+  CoreConfig c;  // no start position
+  c.expected = {bus::SensorId::odometer, bus::SensorId::gyro, bus::SensorId::fluxvalve, bus::SensorId::baro};
+  Drive d(c);
+  d.core.advance(bus::bus_time(d.t));
+  // Within their timeouts nobody is blamed yet.
+  EXPECT_EQ(d.core.snapshot()->problems, std::vector<std::string>{"no start position: waiting for a fix"});
+  d.core.advance(bus::bus_time(d.t + 10));  // past odometer, gyro (1 s) and magnetic (5 s), not baro (120 s)
+  auto s = d.core.snapshot();
+  EXPECT_EQ(s->health, bus::Health::fault);
+  EXPECT_EQ(s->problems, (std::vector<std::string>{"no start position: waiting for a fix", "odometer: never heard",
+                                                   "gyro: never heard", "fluxvalve: never heard"}));
+  for (const auto& in : s->navigator.sensors) EXPECT_TRUE(in.stale);  // never heard is not fresh
+  d.core.advance(bus::bus_time(d.t + 200));
+  s = d.core.snapshot();
+  EXPECT_EQ(s->problems.back(), "baro: never heard");
+  EXPECT_EQ(s->problems.size(), 5u);
+}
+
 TEST(FilterCore, UtcFromTheReceiverTimesTheTrackAndPlacesTransitFixes) {
   Drive d;
   d.run(10);

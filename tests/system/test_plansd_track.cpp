@@ -126,8 +126,7 @@ class PlansdTrack : public testing::Test {
     port_ = free_port();
     write_file(*dir_ / "live.toml", "[can]\nenabled = false\n[receiver]\ndevice = \"\"\n[api]\nlisten = \"127.0.0.1:" +
                                         std::to_string(port_) + "\"\n[storage]\ndatabase = \"" + db_->string() +
-                                        "\"\nretention_days = 36500\n");  // live, with no track of its own yet,
-                                                                          // retention counts from the wall clock
+                                        "\"\n");  // default retention: the drive is the newest data, kept
     plansd_ = new Plansd(PLANSD, {"--config", (*dir_ / "live.toml").string()});
     ASSERT_TRUE(plansd_->wait_for("plansd started")) << plansd_->log();
   }

@@ -91,7 +91,7 @@ TEST_F(PlansctlClient, PositionTableAt85NorthShowsUps) {
 TEST_F(PlansctlClient, StatusTableListsEverySensor) {
   publish(65.0, 25.0);
   const auto r = ctl({"status"});
-  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.status, 3) << r.err;  // degraded, like systemctl is-active's "not active"
   EXPECT_TRUE(has(r.out, "status     degraded")) << r.out;
   EXPECT_TRUE(has(r.out, "problem    mag3 silent for 12.0 s")) << r.out;
   // name, last input, rate, frames, errors (sample: rate 10+i, frames 1000+i, errors i)
@@ -106,7 +106,7 @@ TEST_F(PlansctlClient, StatusTableListsEverySensor) {
 TEST_F(PlansctlClient, StatusJsonIsTheServersDocument) {
   publish(65.0, 25.0);
   const auto r = ctl({"status", "--json"});
-  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.status, 3) << r.err;
   EXPECT_EQ(json::parse(r.out), json::parse(plans::api::health_json(snapshot).dump()));
 }
 

@@ -1,4 +1,4 @@
-// The HTTP client side of plansctl: GET a document from a running plansd's API (INTERFACES.md,
+// The HTTP client side of plansctl: GET a document from a running plansd's API (docs/interfaces.md,
 // "HTTP/JSON API"). cpp-httplib stays in client.cpp.
 #pragma once
 

@@ -1,4 +1,4 @@
-// plansctl status / position / track: the API client commands.
+// plansctl status / position: the API client commands (track, fixes, events: cmd_records.cpp).
 #include <cstdio>
 #include <iomanip>
 #include <ostream>
@@ -26,7 +26,9 @@ and per sensor the age of its last good input, its rate and its frame and error 
   --json      print the server's JSON document (keys: status, sensors {odometer, gyro, fluxvalve,
               mag3, attitude, baro, receiver: {last_age_s, rate_hz, frames, errors}}, problems, bus,
               fusion, inputs, gyro_mode, ...)
-Exit status 1 when the daemon cannot be reached or answers with an error.
+Exit status, like systemctl is-active, so scripts can test it: 0 ok, 3 degraded, 4 fault (the
+document is printed in every case); 1 when the daemon cannot be reached or answers with an error,
+2 bad usage.
 )";
 
 const char* const position_help = R"(usage: plansctl position [--url URL] [--json]
@@ -41,24 +43,10 @@ UTM (or UPS beyond 84°N / 80°S) and MGRS, heading, speed and their 1σ.
 Exit status 1 when the daemon cannot be reached or has no solution yet.
 )";
 
-const char* const track_help = R"(usage: plansctl track [--since TIME] [--until TIME] [--limit N]
-                      [--url URL] [--json]
-
-The stored 1 Hz track of a running plansd (GET /api/v1/track), oldest first.
-  --since TIME  first time to include: ISO 8601 with a zone (2026-01-02T03:04:05Z,
-                2026-01-02T05:04:05+02:00) or a date (2026-01-02 = midnight UTC);
-                default: the start of the track
-  --until TIME  last time to include; default: the end of the track
-  --limit N     at most N points, 1..10000 (default 1000); when more remain, the --since of
-                the next page is printed
-  --url URL     the API, http://HOST[:PORT][/PREFIX] (default http://127.0.0.1:8947)
-  --json        print the server's JSON document {"points": [{time, lat_deg, lon_deg, height_m,
-                heading_deg, speed_mps, sigma_north_m, sigma_east_m}], "count", "next_since"}
-)";
-
 namespace {
 
 using Json = nlohmann::ordered_json;
+constexpr int kExitDegraded = 3, kExitFault = 4;  // plansctl status
 
 ApiClient client_from(const Options& opt) {
   return ApiClient(parse_api_url(opt.value("url").value_or(kDefaultApiUrl)));
@@ -138,25 +126,6 @@ void print_health(const Json& j, std::ostream& out) {
   }
 }
 
-void print_track(const Json& j, std::ostream& out) {
-  const Json points = j.value("points", Json::array());
-  out << std::left << std::setw(26) << "time" << std::right << std::setw(12) << "lat_deg"
-      << std::setw(13) << "lon_deg" << std::setw(10) << "height_m" << std::setw(9) << "heading"
-      << std::setw(8) << "m/s" << std::setw(9) << "sigma_n" << std::setw(9) << "sigma_e" << "\n";
-  for (const auto& p : points) {
-    out << std::left << std::setw(26) << str(p, "time") << std::right << std::setw(12)
-        << num(p, "lat_deg", 6) << std::setw(13) << num(p, "lon_deg", 6) << std::setw(10)
-        << num(p, "height_m", 1) << std::setw(9) << num(p, "heading_deg", 1) << std::setw(8)
-        << num(p, "speed_mps", 2) << std::setw(9) << num(p, "sigma_north_m", 1) << std::setw(9)
-        << num(p, "sigma_east_m", 1) << "\n";
-  }
-  out << points.size() << (points.size() == 1 ? " point" : " points") << "\n";
-  if (j.contains("next_since") && j["next_since"].is_string()) {
-    out << "more points follow: plansctl track --since " << j["next_since"].get<std::string>()
-        << "\n";
-  }
-}
-
 }  // namespace
 
 int run_status(std::span<const std::string> args, std::ostream& out) {
@@ -168,7 +137,10 @@ int run_status(std::span<const std::string> args, std::ostream& out) {
   } else {
     print_health(j, out);
   }
-  return 0;
+  const std::string status = str(j, "status");
+  if (status == "ok") return 0;
+  if (status == "degraded") return kExitDegraded;
+  return kExitFault;  // "fault", or a status this plansctl does not know: not ok
 }
 
 int run_position(std::span<const std::string> args, std::ostream& out) {
@@ -179,34 +151,6 @@ int run_position(std::span<const std::string> args, std::ostream& out) {
     out << j.dump() << "\n";
   } else {
     print_position(j, out);
-  }
-  return 0;
-}
-
-int run_track(std::span<const std::string> args, std::ostream& out) {
-  const Options opt(args, {"url", "since", "until", "limit"}, {"json"});
-  opt.max_positional(0);
-  std::vector<std::pair<std::string, std::string>> params;
-  for (const char* key : {"since", "until"}) {
-    const auto text = opt.value(key);
-    if (!text) continue;
-    if (!api::parse_utc(*text)) {
-      throw UsageError(std::string("--") + key + ": '" + *text +
-                       "' is not an ISO 8601 time with a zone, such as 2026-01-02T03:04:05Z");
-    }
-    params.emplace_back(key, *text);
-  }
-  if (const auto limit = opt.optional_number("limit", 1, 10000)) {
-    if (*limit != static_cast<double>(static_cast<int>(*limit))) {
-      throw UsageError("--limit: '" + *opt.value("limit") + "' is not a whole number");
-    }
-    params.emplace_back("limit", std::to_string(static_cast<int>(*limit)));
-  }
-  const Json j = client_from(opt).get("/api/v1/track", params);
-  if (opt.flag("json")) {
-    out << j.dump() << "\n";
-  } else {
-    print_track(j, out);
   }
   return 0;
 }

@@ -20,7 +20,10 @@ int run_nmea(std::span<const std::string> args, std::istream& in, std::ostream& 
 // or answers with an error.
 int run_status(std::span<const std::string> args, std::ostream& out);
 int run_position(std::span<const std::string> args, std::ostream& out);
-int run_track(std::span<const std::string> args, std::ostream& out);
+// The stored record from the API (--url) or a database file (--db): table, --csv or --json.
+int run_track(std::span<const std::string> args, const cli::Io& io);
+int run_fixes(std::span<const std::string> args, const cli::Io& io);
+int run_events(std::span<const std::string> args, const cli::Io& io);
 // calibration list / add (--db, default /var/lib/plans/plans.db): exit 1 when the database cannot
 // be read or written; notes go to io.err.
 int run_calibration(std::span<const std::string> args, const cli::Io& io);
@@ -31,6 +34,8 @@ extern const char* const nmea_help;
 extern const char* const status_help;
 extern const char* const position_help;
 extern const char* const track_help;
+extern const char* const fixes_help;
+extern const char* const events_help;
 extern const char* const calibration_help;
 
 }  // namespace plans::plansctl

@@ -9,7 +9,9 @@ constexpr const char* kUsage = R"(usage: plansctl COMMAND [OPTIONS]
 Client of a running plansd (--url URL, default http://127.0.0.1:8947):
   status    health: overall status, problems, and per sensor last input, rate, frames, errors
   position  the current position (UTM/UPS, MGRS), heading, speed and their 1σ
-  track     the stored track (--since TIME --until TIME --limit N)
+  track     the stored 1 Hz track      } --since TIME --until TIME --limit N; or offline from a
+  fixes     the stored fixes           } database file with --db FILE; as a table, --csv or
+  events    the stored events          } --json
 
 Offline tools (no daemon needed):
   geomag    magnetic field (declination, inclination, H, X, Y, Z, F and rates) from WMM2025 or IGRF-14
@@ -24,7 +26,7 @@ Run 'plansctl COMMAND --help' for the options of a command. Add --json for machi
 Shipped data (magnetic models, elevation, geoid) is found in $PLANS_DATA_DIR, beside the program
 (share/plans) or in /usr/share/plans.
 
-Exit status: 0 done, 1 failed, 2 bad usage.
+Exit status: 0 done, 1 failed, 2 bad usage; status also 3 degraded, 4 fault (like systemctl is-active).
 )";
 
 }  // namespace
@@ -44,6 +46,8 @@ int main(int argc, char** argv) {
           {"status", ctl::run_status, ctl::status_help},
           {"position", ctl::run_position, ctl::position_help},
           {"track", ctl::run_track, ctl::track_help},
+          {"fixes", ctl::run_fixes, ctl::fixes_help},
+          {"events", ctl::run_events, ctl::events_help},
           {"calibration", ctl::run_calibration, ctl::calibration_help},
       }};
   return plans::cli::run_main(program, argc, argv);
