@@ -1,5 +1,5 @@
 // `plans-sim record`: one simulated drive written as a recorded session, the files `plansd --replay`
-// reads (INTERFACES.md "Recorded sessions"):
+// reads (docs/interfaces.md "Recorded sessions"):
 //   DIR/can.log       candump -l lines on can0, the default layout (base 0x300): ODOMETER and GYRO at
 //                     4 Hz, FLUXVALVE at 1 Hz, BARO every 10 s; one rolling counter per message ID
 //   DIR/nmea.log      "(seconds.micro) $..." lines: $GPZDA once a second (also while GNSS is jammed);

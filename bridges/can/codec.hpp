@@ -1,5 +1,5 @@
 // The PLANS CAN layout: decoding received frames into the message structs of frames.hpp and encoding
-// them back (for the simulator, test rigs and replay tools). Contract: INTERFACES.md "CAN".
+// them back (for the simulator, test rigs and replay tools). Contract: docs/interfaces.md "CAN".
 //
 // Every sensor frame is a classic data frame with an 11-bit ID and 8 bytes:
 //   bytes 0–5  the message's fields, little-endian (see frames.hpp)

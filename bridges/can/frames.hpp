@@ -1,5 +1,5 @@
 // The six PLANS sensor messages, decoded. One struct per CAN message of the contract's layout
-// (INTERFACES.md "CAN"; bridges/plans.dbc is the same layout for CAN tools). Every frame is 8 bytes,
+// (docs/interfaces.md "CAN"; bridges/plans.dbc is the same layout for CAN tools). Every frame is 8 bytes,
 // little-endian; byte 6 low nibble is the rolling counter, its high nibble the flags, byte 7 the
 // CRC-8/SAE-J1850 (see codec.hpp). Scales below are those of the wire; the decoded fields carry the
 // physical value in the unit their name says.

@@ -7,4 +7,12 @@ target_include_directories(plans_config PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(plans_config PUBLIC plans_filter PRIVATE tomlplusplus::tomlplusplus)
 plans_warnings(plans_config)
 
-install(FILES ${PROJECT_SOURCE_DIR}/etc/plansd.toml DESTINATION ${CMAKE_INSTALL_FULL_SYSCONFDIR}/plans)
+# A /usr install (the package's) puts the configuration in /etc/plans, where plansd looks for it; any
+# other prefix in PREFIX/etc/plans, relative, so `cmake --install build --prefix DIR` keeps every file
+# under DIR (an absolute destination would write outside it).
+if(CMAKE_INSTALL_PREFIX STREQUAL "/usr")
+  set(PLANS_CONFIG_DESTINATION ${CMAKE_INSTALL_FULL_SYSCONFDIR}/plans)
+else()
+  set(PLANS_CONFIG_DESTINATION ${CMAKE_INSTALL_SYSCONFDIR}/plans)
+endif()
+install(FILES ${PROJECT_SOURCE_DIR}/etc/plansd.toml DESTINATION ${PLANS_CONFIG_DESTINATION})
