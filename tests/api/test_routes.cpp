@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -198,6 +199,80 @@ TEST(RoutesBeforeTheFilterStarts, PositionAndStateAre503WithTheReasonAndHealthAn
   const auto h = route({"GET", "/api/v1/health", {}}, pub, nullptr);
   EXPECT_EQ(h.status, 200);
   EXPECT_EQ(h.body["status"], "fault");
+}
+
+}  // namespace
+}  // namespace plans::api
+
+namespace plans::api {
+namespace {
+
+// Two fixes and three events in memory; answers the first `limit` with the next one's time.
+class MemoryRecords : public RecordSource {
+ public:
+  FixPage query_fixes(std::optional<bus::UtcTime> since, std::optional<bus::UtcTime>, int limit) const override {
+    last_since = since;
+    FixPage page;
+    for (int i = 0; i < 2; ++i) {
+      FixRecord f{sample_time() + std::chrono::seconds(i), i ? "transit" : "gnss", 65.0, 25.0, 50.0,
+                  i ? 3.0 : std::numeric_limits<double>::quiet_NaN(), 1.0, 0.5, i == 0, i == 0 ? "" : "outside the 5-sigma gate"};
+      if (static_cast<int>(page.items.size()) == limit) {
+        page.next_since = f.time;
+        break;
+      }
+      page.items.push_back(f);
+    }
+    return page;
+  }
+  EventPage query_events(std::optional<bus::UtcTime>, std::optional<bus::UtcTime>, int limit) const override {
+    if (fail) throw std::runtime_error("disk I/O error");
+    EventPage page;
+    for (int i = 0; i < 3 && i < limit; ++i) page.items.push_back({sample_time(), "restart", "plansd started"});
+    if (limit < 3) page.next_since = sample_time();
+    return page;
+  }
+  mutable std::optional<bus::UtcTime> last_since;
+  bool fail = false;
+};
+
+TEST(RecordRoutes, FixesAndEventsArePagedLikeTheTrackWithNullForUnknownNumbers) {
+  bus::SnapshotPublisher publisher;  // no snapshot needed: the record is not the solution
+  MemoryRecords records;
+  auto r = route(get("/api/v1/fixes", {{"limit", "1"}, {"since", "2026-01-02T00:00:00Z"}}), publisher, nullptr, &records);
+  ASSERT_EQ(r.status, 200) << r.body.dump();
+  ASSERT_EQ(r.body["fixes"].size(), 1u);
+  EXPECT_EQ(r.body["count"], 1);
+  EXPECT_EQ(r.body["fixes"][0]["source"], "gnss");
+  EXPECT_TRUE(r.body["fixes"][0]["innovation_north_m"].is_null());
+  EXPECT_EQ(r.body["fixes"][0]["accepted"], true);
+  EXPECT_EQ(r.body["next_since"], format_utc(sample_time() + std::chrono::seconds(1), 6));
+  ASSERT_TRUE(records.last_since);
+  EXPECT_EQ(format_utc(*records.last_since), "2026-01-02T00:00:00.000Z");
+
+  r = route(get("/api/v1/events"), publisher, nullptr, &records);
+  ASSERT_EQ(r.status, 200);
+  EXPECT_EQ(r.body["events"].size(), 3u);
+  EXPECT_EQ(r.body["events"][2]["detail"], "plansd started");
+  EXPECT_FALSE(r.body.contains("next_since"));
+}
+
+TEST(RecordRoutes, BadParametersNoStorageAndAFailingStorageAreJsonErrors) {
+  bus::SnapshotPublisher publisher;
+  MemoryRecords records;
+  auto r = route(get("/api/v1/events", {{"limit", "0"}}), publisher, nullptr, &records);
+  EXPECT_EQ(r.status, 400);
+  EXPECT_EQ(error_of(r), "limit: '0' is not an integer in 1..10000");
+  r = route(get("/api/v1/fixes", {{"kind", "gnss"}}), publisher, nullptr, &records);
+  EXPECT_EQ(r.status, 400);
+  r = route(get("/api/v1/fixes"), publisher, nullptr, nullptr);
+  EXPECT_EQ(r.status, 503);
+  EXPECT_EQ(error_of(r), "no storage configured: no fixes");
+  records.fail = true;
+  r = route(get("/api/v1/events"), publisher, nullptr, &records);
+  EXPECT_EQ(r.status, 500);
+  EXPECT_EQ(error_of(r), "events storage failed: disk I/O error");
+  r = route({"POST", "/api/v1/events", {}}, publisher, nullptr, &records);
+  EXPECT_EQ(r.status, 405);
 }
 
 }  // namespace

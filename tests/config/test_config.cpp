@@ -296,3 +296,13 @@ TEST(Sections, StartHeightDefaultsToZero) {
 
 }  // namespace
 }  // namespace plans::config
+
+namespace plans::config {
+namespace {
+
+TEST(Storage, RetentionDaysZeroKeepsEverythingAndIsValid) {
+  EXPECT_EQ(parse_config("[storage]\nretention_days = 0\n", "keep.toml").storage.retention_days, 0);
+}
+
+}  // namespace
+}  // namespace plans::config
