@@ -128,7 +128,7 @@ class LogCursor {
 
 std::string seconds_text(double s) {
   char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6f s", s);
+  std::snprintf(buf, sizeof buf, "%.3f s", s);
   return buf;
 }
 
@@ -167,8 +167,12 @@ ReplayResult replay(const ReplayOptions& o) {
     // The merge keeps time order, so only a line earlier than its own file's previous ones lands
     // before the latest accepted time; within the reorder window that is ordinary jitter.
     if (last && item.time + o.reorder_window < *last) {
-      from.refuse(item.line, "timestamp goes back", seconds_text(bus::seconds(*last) - bus::seconds(item.time)) +
-                                                        " before the session's latest accepted line");
+      // candump's timestamps are Unix time: shown as UTC, so a stray old line is recognisable.
+      from.refuse(item.line, "timestamp goes back",
+                  iso8601(bus::UtcTime(item.time.time_since_epoch())) + " is " +
+                      seconds_text(bus::seconds(*last) - bus::seconds(item.time)) +
+                      " before the session's latest accepted line (" +
+                      iso8601(bus::UtcTime(last->time_since_epoch())) + ")");
       continue;
     }
     if (!first) first = item.time;

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -92,6 +93,37 @@ TEST(Replay, ARecordedSessionNavigatesAndIsDeterministic) {
   EXPECT_EQ(a.substr(0, 17), "2024-11-30T20:53:");
   // Byte-identical a second time.
   EXPECT_EQ(replay_to_csv(dir), a);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Replay, RefusedLinesAreCountedByFileAndReasonNamedAndLeaveTheSessionTimeAlone) {
+  const auto dir = temp_dir("replay-refused");
+  write_session(dir);
+  {
+    std::ofstream can(dir / "can.log", std::ios::app);
+    for (int i = 0; i < 7; ++i) can << "(1733000x00.000000) can0 300#00\n";  // seven unreadable timestamps
+    std::ofstream(dir / "nmea.log", std::ios::app) << "(0000000001.000000) $GPZDA,old*00\n";
+  }
+  ReplayResult r;
+  replay_to_csv(dir, &r);
+  const auto& can = r.findings.at("can.log");
+  EXPECT_EQ(can.refused_total(), 7u);
+  EXPECT_EQ(can.refused.at("unreadable candump line"), 7u);
+  const auto& nmea = r.findings.at("nmea.log");
+  EXPECT_EQ(nmea.refused.at("no (seconds.microseconds) prefix"), 1u);  // the session's own "(garbage)" line
+  EXPECT_EQ(nmea.refused.at("timestamp goes back"), 1u);
+  // The first five of each file are named with their line numbers, the rest only counted.
+  const auto named_can = std::count_if(r.bad_lines.begin(), r.bad_lines.end(),
+                                       [](const std::string& l) { return l.starts_with("can.log:"); });
+  EXPECT_EQ(named_can, static_cast<long>(kNamedLines));
+  EXPECT_NE(std::find_if(r.bad_lines.begin(), r.bad_lines.end(),
+                         [](const std::string& l) { return l.starts_with("nmea.log:623: timestamp goes back: 1970-01-01"); }),
+            r.bad_lines.end());
+  // The decoder's rejection (the corrupted CRC) is reported apart: traffic, not a bad recording.
+  EXPECT_EQ(r.findings.at("can.log").rejected_total(), 1u);
+  ASSERT_EQ(r.rejected_lines.size(), 1u);
+  EXPECT_TRUE(r.rejected_lines[0].starts_with("can.log:")) << r.rejected_lines[0];
+  EXPECT_NEAR(r.session_s, 599.752, 1e-6);  // from the accepted lines only
   std::filesystem::remove_all(dir);
 }
 
