@@ -106,7 +106,7 @@ TEST(Defaults, EmptyFileAndCommentsOnlyGiveThem) {
   EXPECT_TRUE(parse_config("[can]\n[filter.gate_sigma]\n", "tables.toml") == default_config());
 }
 
-// The values the contract names (INTERFACES.md, the brief) and the filter's own defaults.
+// The values the contract names (docs/interfaces.md, the brief) and the filter's own defaults.
 TEST(Defaults, AreTheContractValues) {
   const DaemonConfig c = default_config();
   EXPECT_EQ(c.can.interface, "can0");
@@ -292,6 +292,16 @@ TEST(Sections, StartHeightDefaultsToZero) {
   EXPECT_EQ(c.filter.start->lat_rad, 90 * deg);
   EXPECT_EQ(c.filter.start->lon_rad, -180 * deg);
   EXPECT_EQ(c.filter.start->height_m, 0.0);
+}
+
+}  // namespace
+}  // namespace plans::config
+
+namespace plans::config {
+namespace {
+
+TEST(Storage, RetentionDaysZeroKeepsEverythingAndIsValid) {
+  EXPECT_EQ(parse_config("[storage]\nretention_days = 0\n", "keep.toml").storage.retention_days, 0);
 }
 
 }  // namespace
