@@ -63,13 +63,14 @@ StateVector ErrorStateEkf::process_noise(double dt, const ProcessModel& model) c
   return q;
 }
 
-void ErrorStateEkf::predict(double dt, const DrMotion& motion, const ProcessModel& model) {
+StateMatrix ErrorStateEkf::predict(double dt, const DrMotion& motion, const ProcessModel& model) {
   assert(dt >= 0.0);
   const StateMatrix phi = transition(dt, motion, model);
   x_ = phi * x_;
   p_ = phi * p_ * phi.transpose();
   p_.diagonal() += process_noise(dt, model);
   p_ = 0.5 * (p_ + p_.transpose());
+  return phi;
 }
 
 UpdateOutcome ErrorStateEkf::update(double z, const MeasurementRow& h, double r, double gate_sigma) {

@@ -57,8 +57,8 @@ class ErrorStateEkf {
   // The diagonal of Q over dt_s (eq. 29).
   StateVector process_noise(double dt_s, const ProcessModel& model) const;
 
-  // x ← PHI·x, P ← PHI·P·PHIᵀ + Q. dt_s ≥ 0.
-  void predict(double dt_s, const DrMotion& motion, const ProcessModel& model);
+  // x ← PHI·x, P ← PHI·P·PHIᵀ + Q. dt_s ≥ 0. Returns the PHI it used (for the smoother's record).
+  StateMatrix predict(double dt_s, const DrMotion& motion, const ProcessModel& model);
 
   // One scalar measurement z = H·x + v, var(v) = r > 0. Rejected (state untouched) when the innovation
   // fails the gate: innovation² > gate_sigma² · (H·P·Hᵀ + R). gate_sigma ≤ 0 disables the gate.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 
 #include "filter/overloaded.hpp"
 
@@ -23,7 +24,18 @@ LateFixNavigator::LateFixNavigator(const NavigatorConfig& config, const geodesy:
                                    const terrain::ElevationMap* map, const LateFixConfig& late)
     : nav_(inner(config), start, start_time_s, model, map), late_(late),
       max_delay_s_(config.transit_max_age_s), last_t_s_(start_time_s) {
+  collect(nav_);
   checkpoints_.push_back({start_time_s, nav_});
+}
+
+void LateFixNavigator::collect(Navigator& nav) {
+  auto s = nav.take_steps();
+  steps_.insert(steps_.end(), std::make_move_iterator(s.begin()), std::make_move_iterator(s.end()));
+}
+
+void LateFixNavigator::close_step() {
+  nav_.close_step();
+  collect(nav_);
 }
 
 LateFixNavigator LateFixNavigator::resume(const NavigatorConfig& config, const NavigatorState& state,
@@ -31,6 +43,8 @@ LateFixNavigator LateFixNavigator::resume(const NavigatorConfig& config, const N
                                           const terrain::ElevationMap* map, const LateFixConfig& late) {
   LateFixNavigator n(config, state.position, now_s, model, map, late);
   n.nav_ = Navigator::resume(inner(config), state, now_s, model, map);
+  n.steps_.clear();  // the resumed run's record replaces the fresh navigator's start
+  n.collect(n.nav_);
   n.last_t_s_ = std::max(now_s, state.time_s);
   n.checkpoints_.clear();
   n.checkpoints_.push_back({n.last_t_s_, n.nav_});
@@ -78,6 +92,7 @@ void LateFixNavigator::take(double t_s, Kind kind) {
   checkpoint_if_due(t_s);
   log_.push_back({t_s, std::move(kind)});
   apply(nav_, log_.back());
+  collect(nav_);
   last_t_s_ = std::max(last_t_s_, t_s);
 }
 
@@ -89,7 +104,9 @@ DrStepResult LateFixNavigator::on_odometer(double t_s, const OdometerReading& re
   checkpoint_if_due(t_s);
   log_.push_back({t_s, Odometer{reading, pitch_rad}});
   last_t_s_ = std::max(last_t_s_, t_s);
-  return nav_.on_odometer(t_s, reading, pitch_rad);
+  const DrStepResult r = nav_.on_odometer(t_s, reading, pitch_rad);
+  collect(nav_);
+  return r;
 }
 void LateFixNavigator::on_magnetic_heading(double t_s, double magnetic_heading_rad) {
   take(t_s, Magnetic{magnetic_heading_rad});
@@ -127,6 +144,7 @@ void LateFixNavigator::on_transit_fix(double t_s, double lat_rad, double lon_rad
   const bool too_old = last_t_s_ - t_s > max_delay_s_ || t_s <= checkpoints_.front().t_s;
   if (too_old) {  // the navigator refuses and counts it; nothing to replay
     nav_.on_transit_fix(t_s, lat_rad, lon_rad, max_elevation_rad, direction, side, static_sigma_m);
+    collect(nav_);
     record_fix(nav_.last_fix());
     return;
   }
@@ -134,6 +152,7 @@ void LateFixNavigator::on_transit_fix(double t_s, double lat_rad, double lon_rad
                              [](double t, const Input& in) { return t < in.t_s; });
   if (recent) {  // within the navigator's own history: fused now
     apply(nav_, *log_.insert(at, Input{t_s, fix}));
+    collect(nav_);
     record_fix(nav_.last_fix());
     return;
   }
@@ -154,6 +173,7 @@ void LateFixNavigator::on_transit_fix(double t_s, double lat_rad, double lon_rad
       checkpoints_.push_back({last, nav});
     }
     apply(nav, *it);
+    collect(nav);
     if (it == inserted) record_fix(nav.last_fix());
     last = std::max(last, it->t_s);
   }

@@ -20,6 +20,7 @@
 #pragma once
 
 #include <deque>
+#include <utility>
 #include <optional>
 #include <variant>
 
@@ -68,6 +69,12 @@ class LateFixNavigator {
   // replayed again later keeps the report it was given when it came). Numbered 1, 2, … here.
   const std::optional<FixReport>& last_fix() const { return last_fix_; }
   long replays() const { return replays_; }  // late fixes fused by replay
+  // The smoother's record since the last call (Navigator::take_steps). A replay records the intervals
+  // after its checkpoint again, with the sequence numbers they had: the later record replaces the
+  // earlier (nav::chains).
+  std::vector<SmootherStep> take_steps() { return std::exchange(steps_, {}); }
+  // Closes the navigator's open interval (end of a run).
+  void close_step();
   std::size_t log_size() const { return log_.size(); }
 
  private:
@@ -104,6 +111,7 @@ class LateFixNavigator {
   void checkpoint_if_due(double t_s);
   void record_fix(const std::optional<FixReport>& report);
   void prune();
+  void collect(Navigator& nav);  // the navigator's new intervals into steps_
 
   Navigator nav_;
   LateFixConfig late_;
@@ -113,6 +121,7 @@ class LateFixNavigator {
   double last_t_s_;
   long replays_ = 0;
   std::optional<FixReport> last_fix_;
+  std::vector<SmootherStep> steps_;
 };
 
 }  // namespace plans::nav

@@ -71,6 +71,17 @@ Navigator::Navigator(const NavigatorConfig& config, const geodesy::Position& sta
   status_.gyro_settled = config.initial_mode != GyroMode::settling;
   update_mode();
   refresh_staleness();
+  steps_ = StepRecorder(config.smoother_interval_s);
+  steps_.start(now_s_, ekf_, epoch_solution());
+}
+
+EpochSolution Navigator::epoch_solution() const {
+  const Solution s = solution();
+  return {s.position.lat_rad, s.position.lon_rad, s.position.height_m, s.heading_rad, s.speed_mps, status_.mode};
+}
+
+void Navigator::close_step_if_due() {
+  if (steps_.due(now_s_)) steps_.close(now_s_, ekf_, epoch_solution());
 }
 
 NavigatorState Navigator::state() const {
@@ -100,6 +111,8 @@ Navigator Navigator::resume(const NavigatorConfig& config, const NavigatorState&
   n.ekf_ = ErrorStateEkf(filter_mode(state.mode), state.x, state.P);
   n.height_msl_m_ = state.height_msl_m;
   n.status_.mode = n.ekf_.mode();
+  n.steps_ = StepRecorder(c.smoother_interval_s);  // a new run: its epoch 0 is the stored state
+  n.steps_.start(state.time_s, n.ekf_, n.epoch_solution());
   if (now_s > state.time_s) n.predict_to(now_s, 0.0, n.dr_.dr_heading_rad(0.0));
   n.now_s_ = std::max(now_s, state.time_s);
   n.last_map_baro_s_ = n.now_s_ - c.map_baro_interval_s;
@@ -150,15 +163,19 @@ void Navigator::set_odometer_valid(bool valid) { status_.odometer_invalid = !val
 void Navigator::predict_to(double t_s, double distance_m, double heading_rad) {
   const double dt = t_s - now_s_;
   if (dt <= 0.0) return;
+  close_step_if_due();
   now_s_ = t_s;
   // PHI's S·dt is the distance the DR solution moved over the prediction interval.
-  ekf_.predict(dt, {distance_m / dt, heading_rad}, process_model());
+  steps_.transition(ekf_.predict(dt, {distance_m / dt, heading_rad}, process_model()), ekf_);
   travelled_north_m_ += distance_m * std::cos(heading_rad);
   travelled_east_m_ += distance_m * std::sin(heading_rad);
   history_.push_back({t_s, travelled_north_m_, travelled_east_m_, speed_mps_, heading_rad, aiding(),
                       supplied_estimate(), heading_folded_rad_});
   while (!history_.empty() && t_s - history_.front().t_s > config_.transit_max_age_s) history_.pop_front();
-  if (status_.odometer_invalid) ekf_.add_position_noise(config_.odometer_invalid_walk_m2_per_s * dt);
+  if (status_.odometer_invalid) {
+    ekf_.add_position_noise(config_.odometer_invalid_walk_m2_per_s * dt);
+    steps_.transition(StateMatrix::Identity(), ekf_);
+  }
   update_mode();
   if (ekf_.mode() == GyroMode::directional && t_s - last_dg_reset_s_ >= config_.dg_reset_interval_s) {
     dg_reset();
@@ -214,7 +231,11 @@ void Navigator::update_mode() {
     status_.dg_fallback = true;
   }
   if (want != ekf_.mode()) {
+    close_step_if_due();
+    StateMatrix a = StateMatrix::Identity();
+    if (ekf_.mode() == GyroMode::directional) a(kGyroDrift, kGyroDrift) = 0.0;  // x4 pinned at 0
     ekf_.set_mode(want, config_.initial_drift_sigma_rad_per_s * config_.initial_drift_sigma_rad_per_s);
+    steps_.transition(a, ekf_);
     if (want == GyroMode::directional) last_dg_reset_s_ = now_s_;
   }
   status_.mode = unit_mode_ == GyroMode::settling && !status_.gyro_settled ? GyroMode::settling : ekf_.mode();
@@ -303,8 +324,12 @@ void Navigator::on_magnetic_heading(double t_s, double magnetic_heading_rad) {
   if (!status_.heading_initialised) {
     // A DG start without heading: the magnetic heading gives the heading adjustment, with the
     // magnetic error (its noise and the declination's Markov part) as its uncertainty.
+    close_step_if_due();
     dr_.correct_heading(*mean);
     ekf_.reinitialise(kGyroHeading, r3 + config_.process.mag_heading.variance);
+    StateMatrix a = StateMatrix::Identity();
+    a(kGyroHeading, kGyroHeading) = 0.0;  // x5 starts afresh: nothing of the old one carries over
+    steps_.transition(a, ekf_);
     status_.heading_initialised = true;
     return;
   }
@@ -438,6 +463,7 @@ Navigator::Applied Navigator::apply(Fusion type, std::initializer_list<ScalarMea
     st.last_innovation = out.innovation;
     st.last_test_ratio = out.test_ratio;
     out.accepted ? ++st.accepted : ++st.rejected;
+    if (out.accepted) steps_.updated();
     applied.any = applied.any || out.accepted;
     if (k < applied.outcome.size()) applied.outcome[k++] = out;
   }
@@ -473,13 +499,18 @@ void Navigator::report_fix(Fusion type, double t_s, double lat_rad, double lon_r
 
 void Navigator::feed_back() {
   const double north = ekf_.take(kNorth);
+  steps_.folded(kNorth, north, ekf_);
   const double east = ekf_.take(kEast);
+  steps_.folded(kEast, east, ekf_);
   dr_.correct_position(north, east);
-  dr_.correct_scale(ekf_.take(kSpeedFactor));
+  const double scale = ekf_.take(kSpeedFactor);
+  steps_.folded(kSpeedFactor, scale, ekf_);
+  dr_.correct_scale(scale);
 }
 
 void Navigator::dg_reset() {
   const double folded = ekf_.take(kGyroHeading);
+  steps_.folded(kGyroHeading, folded, ekf_);
   dr_.correct_heading(folded);
   heading_folded_rad_ += folded;
   last_dg_reset_s_ = now_s_;

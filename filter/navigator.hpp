@@ -23,6 +23,7 @@
 #include "filter/ekf.hpp"
 #include "filter/geomag.hpp"
 #include "filter/measurements.hpp"
+#include "filter/smoother.hpp"
 #include "filter/terrain.hpp"
 #include "filter/transit.hpp"
 
@@ -111,6 +112,10 @@ struct NavigatorConfig {
   // scale is dr.metres_per_pulse.
   std::optional<calibration::MagneticDeviation> magnetic_deviation;
   double gyro_misalignment_rad = 0;
+
+  // The smoother's record (filter/smoother.hpp): an interval is closed at least at every whole
+  // multiple of this on the filter's clock, s (≤ 0: only where an update is followed by a transition).
+  double smoother_interval_s = 1.0;
 };
 
 // What the filter made of one position fix (GNSS or Transit-type), for the record of fixes.
@@ -234,6 +239,11 @@ class Navigator {
   // The latest position fix's outcome (none before the first).
   const std::optional<FixReport>& last_fix() const { return last_fix_; }
   const ErrorStateEkf& ekf() const { return ekf_; }
+
+  // The smoother's record: the intervals closed since the last call (filter/smoother.hpp).
+  std::vector<SmootherStep> take_steps() { return steps_.take_steps(); }
+  // Closes the open interval now (at the end of a run, so that the record reaches its last moment).
+  void close_step() { steps_.close(now_s_, ekf_, epoch_solution()); }
   const DeadReckoner& dead_reckoner() const { return dr_; }
 
  private:
@@ -261,6 +271,8 @@ class Navigator {
   bool heading_fusion_allowed() const;
   void update_speed(double t_s, double dt_s, double distance_m);
   SuppliedEstimate supplied_estimate() const;
+  EpochSolution epoch_solution() const;
+  void close_step_if_due();
 
   NavigatorConfig config_;
   const geomag::MagneticModel* model_;
@@ -307,6 +319,7 @@ class Navigator {
   };
   std::vector<HeadingSample> settle_window_;
   std::optional<FixReport> last_fix_;
+  StepRecorder steps_;
 };
 
 }  // namespace plans::nav
