@@ -56,6 +56,8 @@ Summary summarise(const std::vector<RunResult>& runs) {
   Summary s;
   double pos = 0, fix = 0, dr = 0, hdg = 0, gyro = 0, flux = 0, nees = 0;
   long n = 0, nfix = 0, inside = 0, intervals = 0;
+  double spos = 0, shdg = 0, snees = 0;
+  long ns = 0, sinside = 0, larger = 0;
   double interval_sum = 0;
   for (const auto& r : runs) {
     for (const auto& x : r.samples) {
@@ -69,6 +71,15 @@ Summary summarise(const std::vector<RunResult>& runs) {
       const double e = x.nees();
       nees += e;
       if (e <= kChi2Two95) ++inside;
+      if (!x.smoothed) continue;
+      ++ns;
+      spos += x.smoothed_north_m * x.smoothed_north_m + x.smoothed_east_m * x.smoothed_east_m;
+      shdg += x.smoothed_heading_rad * x.smoothed_heading_rad;
+      const double se = x.smoothed_nees();
+      snees += se;
+      if (se <= kChi2Two95) ++sinside;
+      // A relative margin for rounding: the smoother's variance is the filter's minus a PSD term.
+      if (x.sp_nn > x.p_nn * (1 + 1e-9) + 1e-9 || x.sp_ee > x.p_ee * (1 + 1e-9) + 1e-9) ++larger;
     }
     for (std::size_t i = 1; i < r.fix_times_s.size(); ++i) {
       interval_sum += r.fix_times_s[i] - r.fix_times_s[i - 1];
@@ -86,6 +97,15 @@ Summary summarise(const std::vector<RunResult>& runs) {
   s.flux_heading_deg = std::sqrt(flux / dn) / kDeg;
   s.containment95 = static_cast<double>(inside) / dn;
   s.nees = nees / dn;
+  if (ns > 0) {
+    const double d = static_cast<double>(ns);
+    s.smoothed_samples = ns;
+    s.smoothed_position_m = std::sqrt(spos / d);
+    s.smoothed_heading_deg = std::sqrt(shdg / d) / kDeg;
+    s.smoothed_containment95 = static_cast<double>(sinside) / d;
+    s.smoothed_nees = snees / d;
+  }
+  s.smoothed_larger = larger;
   s.fix_interval_min = intervals ? interval_sum / static_cast<double>(intervals) / 60.0 : 0.0;
   return s;
 }
@@ -99,7 +119,7 @@ std::vector<SeriesPoint> series(const std::vector<RunResult>& runs) {
   for (std::size_t i = 0; i < len; ++i) {
     SeriesPoint p;
     p.t_s = runs.front().samples[i].t_s;
-    double pos = 0, b = 0, fix = 0, nfix = 0, dr = 0, h = 0, hb = 0, g = 0, f = 0;
+    double pos = 0, b = 0, fix = 0, nfix = 0, dr = 0, h = 0, hb = 0, g = 0, f = 0, sp = 0, sh = 0, ns = 0;
     for (const auto& r : runs) {
       const auto& x = r.samples[i];
       pos += x.north_m * x.north_m + x.east_m * x.east_m;
@@ -110,6 +130,11 @@ std::vector<SeriesPoint> series(const std::vector<RunResult>& runs) {
       hb += x.sigma_heading_rad * x.sigma_heading_rad;
       g += x.gyro_heading_rad * x.gyro_heading_rad;
       f += x.flux_heading_rad * x.flux_heading_rad;
+      if (x.smoothed) {
+        sp += x.smoothed_north_m * x.smoothed_north_m + x.smoothed_east_m * x.smoothed_east_m;
+        sh += x.smoothed_heading_rad * x.smoothed_heading_rad;
+        ++ns;
+      }
     }
     p.plans_position_m = std::sqrt(pos * k);
     p.position_bound95_m = 2.4477 * std::sqrt(b * k);
@@ -119,6 +144,8 @@ std::vector<SeriesPoint> series(const std::vector<RunResult>& runs) {
     p.heading_bound95_deg = 1.96 * std::sqrt(hb * k) / kDeg;
     p.gyro_heading_deg = std::sqrt(g * k) / kDeg;
     p.flux_heading_deg = std::sqrt(f * k) / kDeg;
+    p.smoothed_position_m = ns > 0 ? std::sqrt(sp / ns) : 0.0;
+    p.smoothed_heading_deg = ns > 0 ? std::sqrt(sh / ns) / kDeg : 0.0;
     out.push_back(p);
   }
   return out;

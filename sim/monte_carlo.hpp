@@ -24,6 +24,12 @@ struct Summary {
   double nees = 0;           // mean position NEES (2 degrees of freedom: 2 is consistent)
   double fix_interval_min = 0;  // mean minutes between reported Transit-type fixes
   long samples = 0;
+  // The fixed-interval smoother over each whole run (filter/smoother.hpp), at the same samples.
+  double smoothed_position_m = 0, smoothed_heading_deg = 0;
+  double smoothed_containment95 = 0, smoothed_nees = 0;
+  long smoothed_samples = 0;
+  // Samples where the smoothed position variance (either axis) exceeds the filter's: 0 expected.
+  long smoothed_larger = 0;
 };
 
 // At each sample time: RMS over the runs of the errors, and the filter's 95 % bounds (the RMS over
@@ -35,6 +41,7 @@ struct SeriesPoint {
   double fix_position_m = 0, dr_position_m = 0;
   double plans_heading_deg = 0, heading_bound95_deg = 0;
   double gyro_heading_deg = 0, flux_heading_deg = 0;
+  double smoothed_position_m = 0, smoothed_heading_deg = 0;
 };
 
 struct MonteCarloResult {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <deque>
 #include <limits>
+#include <map>
 #include <optional>
 
 #include "filter/atmosphere.hpp"
@@ -35,6 +36,12 @@ double wrap_two_pi(double a) {
 struct Offset {
   double north_m, east_m;
 };
+// The smoother's record with an epoch at every sample time (and where updates need one).
+nav::NavigatorConfig smoothed_at(nav::NavigatorConfig c, double sample_interval_s) {
+  c.smoother_interval_s = sample_interval_s;
+  return c;
+}
+
 Offset offset(const geodesy::Ellipsoid& e, const geodesy::Position& a, const geodesy::Position& b) {
   return {(a.lat_rad - b.lat_rad) * e.meridional_radius_m(b.lat_rad),
           geodesy::wrap_lon_rad(a.lon_rad - b.lon_rad) * e.prime_vertical_radius_m(b.lat_rad) *
@@ -74,7 +81,7 @@ struct Terrain {
 class Run {
  public:
   Run(const Scenario& s, const SensorModel& m, const Environment& env, const RunOptions& o)
-      : s_(s), m_(m), env_(env), o_(o), config_(filter_config(s, m)), e_(config_.dr.ellipsoid),
+      : s_(s), m_(m), env_(env), o_(o), config_(smoothed_at(filter_config(s, m), o.sample_interval_s)), e_(config_.dr.ellipsoid),
         n01_(o.seed),
         truth_{s.lat_deg * deg, s.lon_deg * deg, 0.0},
         heading_(s.heading_deg * deg),
@@ -130,8 +137,12 @@ class Run {
       }
       report_due_fixes();
       advance_fix_track();
-      if (i % sample_every == 0) result_.samples.push_back(sample());
+      if (i % sample_every == 0) {
+        result_.samples.push_back(sample());
+        sampled_truth_.push_back({truth_, heading_});
+      }
     }
+    smooth_samples();
     result_.fixes_accepted = static_cast<int>(nav_.status().fusion[static_cast<int>(nav::Fusion::transit)].accepted);
     result_.status = nav_.status();
     return std::move(result_);
@@ -331,6 +342,32 @@ class Run {
     *fix_track_ = geodesy::dr_step(e_, *fix_track_, sol.vn_mps, sol.ve_mps, kDt);
   }
 
+  // The fixed-interval smoother over the whole run (what `plansctl smooth` does with a stored
+  // drive), compared with the truth at the sample times.
+  void smooth_samples() {
+    nav_.close_step();
+    const auto record = nav_.take_steps();
+    std::map<double, std::pair<nav::EpochSolution, nav::SmoothedEpoch>> at;
+    for (const auto& chain : nav::chains(record)) {
+      const auto epochs = nav::smooth(chain);
+      for (std::size_t k = 0; k < epochs.size(); ++k) {
+        at.insert_or_assign(epochs[k].t_s, std::pair{nav::smoothed_solution(chain[k].solution, epochs[k]), epochs[k]});
+      }
+    }
+    for (std::size_t i = 0; i < result_.samples.size(); ++i) {
+      Sample& x = result_.samples[i];
+      const auto found = at.find(x.t_s);
+      if (found == at.end()) continue;
+      const auto& [sol, epoch] = found->second;
+      const auto err = offset(e_, sampled_truth_[i].position, {sol.lat_rad, sol.lon_rad, 0.0});
+      x.smoothed = true;
+      x.smoothed_north_m = err.north_m, x.smoothed_east_m = err.east_m;
+      x.smoothed_heading_rad = wrap_pi(sampled_truth_[i].heading_rad - sol.heading_rad);
+      const auto& p = epoch.p_smoothed;
+      x.sp_nn = p(nav::kNorth, nav::kNorth), x.sp_ne = p(nav::kNorth, nav::kEast), x.sp_ee = p(nav::kEast, nav::kEast);
+    }
+  }
+
   Sample sample() const {
     const auto sol = nav_.solution();
     const auto err = offset(e_, truth_, sol.position);
@@ -379,15 +416,27 @@ class Run {
   double last_gnss_s_ = -1e9;
   std::deque<Moment> history_;
   std::deque<Pending> pending_;
+  struct Truth {
+    geodesy::Position position;
+    double heading_rad;
+  };
+  std::vector<Truth> sampled_truth_;
   RunResult result_;
 };
 
 }  // namespace
 
-double Sample::nees() const {
+namespace {
+double position_nees(double n, double e, double p_nn, double p_ne, double p_ee) {
   const double det = p_nn * p_ee - p_ne * p_ne;
   if (!(det > 0)) return std::numeric_limits<double>::infinity();
-  return (p_ee * north_m * north_m - 2 * p_ne * north_m * east_m + p_nn * east_m * east_m) / det;
+  return (p_ee * n * n - 2 * p_ne * n * e + p_nn * e * e) / det;
+}
+}  // namespace
+
+double Sample::nees() const { return position_nees(north_m, east_m, p_nn, p_ne, p_ee); }
+double Sample::smoothed_nees() const {
+  return position_nees(smoothed_north_m, smoothed_east_m, sp_nn, sp_ne, sp_ee);
 }
 
 Environment Environment::load(const Scenario& scenario) {

@@ -66,7 +66,13 @@ struct Sample {
   double heading_rad = 0;               // PLANS heading error
   double sigma_heading_rad = 0;
   double gyro_heading_rad = 0, flux_heading_rad = 0;
+  // The smoothed track's errors and covariance at this time (filter/smoother.hpp), once the run is
+  // over; smoothed false if the smoother's record has no epoch at the sample's time.
+  bool smoothed = false;
+  double smoothed_north_m = 0, smoothed_east_m = 0, smoothed_heading_rad = 0;
+  double sp_nn = 0, sp_ne = 0, sp_ee = 0;
   double nees() const;                  // of the position states
+  double smoothed_nees() const;
 };
 
 struct RunResult {

@@ -35,11 +35,15 @@ Seeded Monte Carlo of one scenario: run r uses seed S + r, so the same seed give
   --series FILE    also write the RMS-over-runs time series as CSV (one row a minute)
   --json           print {"scenario", "runs", "hours", "seed", "rms": {"plans_position_m",
                    "fix_position_m", "dr_position_m", "plans_heading_deg", "gyro_heading_deg",
-                   "flux_heading_deg"}, "containment95", "nees", "fix_interval_min", "wall_s"}
+                   "flux_heading_deg", "smoothed_position_m", "smoothed_heading_deg"},
+                   "containment95", "nees", "fix_interval_min", "wall_s", "samples",
+                   "smoothed": {"containment95", "nees", "samples", "larger_than_filter"}}
 RMS is over every run and every minute. fix_position_m is the report's "Transit position": the
 fixes dead-reckoned between fixes with the filter's velocity (from the first fix on).
 containment95 is the fraction of samples whose truth lies inside the filter's 95 % ellipse (0.95
-is honest); nees the mean position NEES (2 is honest).
+is honest); nees the mean position NEES (2 is honest). smoothed_* are the fixed-interval (RTS)
+smoother's over each whole run, at the same samples (docs/smoother.md); its containment95 and
+NEES likewise, and larger_than_filter the samples where its position variance exceeds the filter's.
 )";
 
 int run_scenarios(std::span<const std::string> args, std::ostream& out) {

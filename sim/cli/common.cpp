@@ -65,12 +65,15 @@ nlohmann::ordered_json summary_json(const Scenario& s, const MonteCarloOptions& 
   j["seed"] = mc.seed;
   j["rms"] = {{"plans_position_m", m.plans_position_m}, {"fix_position_m", m.fix_position_m},
               {"dr_position_m", m.dr_position_m}, {"plans_heading_deg", m.plans_heading_deg},
-              {"gyro_heading_deg", m.gyro_heading_deg}, {"flux_heading_deg", m.flux_heading_deg}};
+              {"gyro_heading_deg", m.gyro_heading_deg}, {"flux_heading_deg", m.flux_heading_deg},
+              {"smoothed_position_m", m.smoothed_position_m}, {"smoothed_heading_deg", m.smoothed_heading_deg}};
   j["containment95"] = m.containment95;
   j["nees"] = m.nees;
   j["fix_interval_min"] = m.fix_interval_min;
   j["wall_s"] = r.wall_s;
   j["samples"] = m.samples;
+  j["smoothed"] = {{"containment95", m.smoothed_containment95}, {"nees", m.smoothed_nees},
+                   {"samples", m.smoothed_samples}, {"larger_than_filter", m.smoothed_larger}};
   if (s.report) j["report"] = scenario_json(s)["report"];
   return j;
 }
@@ -85,7 +88,7 @@ void print_summary_table(std::ostream& out, const Scenario& s, const MonteCarloO
   out << "\n";
   auto row = [&](const char* name, double v, double rep, int digits) {
     out << std::left << std::setw(22) << name << std::right << std::setw(12) << std::setprecision(digits) << v;
-    if (s.report) out << std::setw(12) << rep;
+    if (s.report && rep > 0) out << std::setw(12) << rep;  // the report has no smoothed figures
     out << "\n";
   };
   const ReportFigures rep = s.report.value_or(ReportFigures{});
@@ -95,6 +98,8 @@ void print_summary_table(std::ostream& out, const Scenario& s, const MonteCarloO
   row("heading, deg", m.plans_heading_deg, rep.plans_heading_deg, 2);
   row("gyro heading, deg", m.gyro_heading_deg, rep.gyro_heading_deg, 2);
   row("flux heading, deg", m.flux_heading_deg, rep.flux_heading_deg, 2);
+  row("smoothed position, m", m.smoothed_position_m, 0, 0);
+  row("smoothed heading, deg", m.smoothed_heading_deg, 0, 2);
   out << std::setprecision(3) << "containment95 " << m.containment95 << ", mean NEES " << m.nees
       << ", mean fix interval " << std::setprecision(1) << m.fix_interval_min << " min\n";
 }
@@ -103,12 +108,13 @@ void write_series_csv(const std::string& path, const std::vector<SeriesPoint>& s
   std::ofstream f(path);
   if (!f) throw std::runtime_error("cannot write '" + path + "': " + std::strerror(errno));
   f << "t_s,plans_position_m,position_bound95_m,fix_position_m,dr_position_m,plans_heading_deg,"
-       "heading_bound95_deg,gyro_heading_deg,flux_heading_deg\n";
+       "heading_bound95_deg,gyro_heading_deg,flux_heading_deg,smoothed_position_m,smoothed_heading_deg\n";
   f << std::setprecision(6);
   for (const auto& p : series) {
     f << p.t_s << ',' << p.plans_position_m << ',' << p.position_bound95_m << ',' << p.fix_position_m << ','
       << p.dr_position_m << ',' << p.plans_heading_deg << ',' << p.heading_bound95_deg << ','
-      << p.gyro_heading_deg << ',' << p.flux_heading_deg << '\n';
+      << p.gyro_heading_deg << ',' << p.flux_heading_deg << ',' << p.smoothed_position_m << ','
+      << p.smoothed_heading_deg << '\n';
   }
   if (!f) throw std::runtime_error("cannot write '" + path + "': write failed");
 }

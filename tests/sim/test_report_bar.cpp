@@ -17,6 +17,20 @@ namespace {
 
 class ReportBar : public ::testing::TestWithParam<const char*> {};
 
+// The fraction of sample times at which the smoothed position NEES averaged over the 20 runs lies in
+// its two-sided 95 % χ² band: 2 degrees of freedom per run, χ²₄₀ 2.5 % and 97.5 % quantiles / 20.
+double smoothed_nees_in_band(const std::vector<RunResult>& runs) {
+  if (runs.size() != 20) return 0;
+  const double lo = 24.433 / 20, hi = 59.342 / 20;
+  long in = 0, n = 0;
+  for (std::size_t i = 0; i < runs.front().samples.size(); ++i, ++n) {
+    double sum = 0;
+    for (const auto& r : runs) sum += r.samples[i].smoothed_nees();
+    in += sum / 20 >= lo && sum / 20 <= hi;
+  }
+  return n ? static_cast<double>(in) / static_cast<double>(n) : 0;
+}
+
 TEST_P(ReportBar, SensorsAsHardPlansAsGoodUncertaintyHonest) {
   const auto s = *find_scenario(GetParam());
   ASSERT_TRUE(s.report);
@@ -48,6 +62,21 @@ TEST_P(ReportBar, SensorsAsHardPlansAsGoodUncertaintyHonest) {
   EXPECT_LE(m.plans_heading_deg, rep.plans_heading_deg);
   EXPECT_GE(m.containment95, 0.90);
   EXPECT_LE(m.containment95, 0.99);
+  // The fixed-interval smoother (issue 11): ≤ 0.7 × the filter's position RMS, its variance never
+  // above the filter's, and consistent: the filter's containment bar, the mean NEES inside the 95 %
+  // band of a 20-run average, and that band holding the 20-run average at ≥ 70 % of the sample times
+  // (measured 0.74–0.92; the samples a minute apart are strongly correlated).
+  const double band = smoothed_nees_in_band(r.runs);
+  std::printf("%s: smoothed position %.0f m, heading %.2f deg, NEES %.2f, in the chi2 band %.3f\n", s.name.c_str(),
+              m.smoothed_position_m, m.smoothed_heading_deg, m.smoothed_nees, band);
+  EXPECT_EQ(m.smoothed_samples, m.samples);
+  EXPECT_LE(m.smoothed_position_m, 0.7 * m.plans_position_m);
+  EXPECT_EQ(m.smoothed_larger, 0);
+  EXPECT_GE(m.smoothed_containment95, 0.90);
+  EXPECT_LE(m.smoothed_containment95, 0.99);
+  EXPECT_GE(m.smoothed_nees, 24.433 / 20);
+  EXPECT_LE(m.smoothed_nees, 59.342 / 20);
+  EXPECT_GE(band, 0.70);
 }
 
 INSTANTIATE_TEST_SUITE_P(PaperScenarios, ReportBar,
