@@ -24,6 +24,7 @@ ApiReply error(int status, std::string_view message) { return {status, error_jso
 struct TrackQuery {
   std::optional<bus::UtcTime> since, until;
   int limit = kDefaultTrackLimit;
+  bool smoothed = false;
 };
 
 std::optional<int> parse_int(std::string_view text) {
@@ -38,12 +39,12 @@ std::optional<int> parse_int(std::string_view text) {
 // The query of /track, or the 400 that says which parameter is wrong.
 std::variant<TrackQuery, ApiReply> parse_track_query(const ApiRequest& request) {
   TrackQuery q;
-  bool seen_since = false, seen_until = false, seen_limit = false;
+  bool seen_since = false, seen_until = false, seen_limit = false, seen_smoothed = false;
   for (const auto& [key, value] : request.params) {
     bool* seen = key == "since" ? &seen_since : key == "until" ? &seen_until
-                 : key == "limit" ? &seen_limit : nullptr;
+                 : key == "limit" ? &seen_limit : key == "smoothed" ? &seen_smoothed : nullptr;
     if (!seen) {
-      return error(400, "unknown parameter '" + key + "' (expected since, until or limit)");
+      return error(400, "unknown parameter '" + key + "' (expected since, until, limit or smoothed)");
     }
     if (*seen) return error(400, "parameter '" + key + "' given more than once");
     *seen = true;
@@ -54,6 +55,13 @@ std::variant<TrackQuery, ApiReply> parse_track_query(const ApiRequest& request) 
                               std::to_string(kMaxTrackLimit));
       }
       q.limit = *limit;
+      continue;
+    }
+    if (key == "smoothed") {
+      if (value != "true" && value != "false") {
+        return error(400, "smoothed: '" + value + "' is not true or false");
+      }
+      q.smoothed = value == "true";
       continue;
     }
     const auto t = parse_utc(value);
@@ -76,7 +84,7 @@ ApiReply track_reply(const ApiRequest& request, const TrackSource* track) {
   const TrackQuery& q = std::get<TrackQuery>(parsed);
   if (!track) return error(503, "no track storage configured");
   try {
-    return {200, track_json(track->query(q.since, q.until, q.limit)), {}};
+    return {200, track_json(track->query(q.since, q.until, q.limit, q.smoothed)), {}};
   } catch (const std::exception& e) {
     return error(500, std::string("track storage failed: ") + e.what());
   }

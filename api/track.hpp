@@ -34,9 +34,10 @@ class TrackSource {
   // The points with since <= time <= until (an absent bound is open), oldest first, at most `limit`
   // (1..10000, already validated by the caller). Called from several HTTP worker threads at once:
   // implementations must be safe for concurrent calls. May throw std::exception on a storage
-  // failure, which the API reports as 500 with the exception's message.
-  virtual TrackPage query(std::optional<bus::UtcTime> since, std::optional<bus::UtcTime> until,
-                          int limit) const = 0;
+  // failure, which the API reports as 500 with the exception's message. smoothed: the track
+  // `plansctl smooth` wrote (the fixed-interval smoother's) instead of the filter's.
+  virtual TrackPage query(std::optional<bus::UtcTime> since, std::optional<bus::UtcTime> until, int limit,
+                          bool smoothed) const = 0;
 };
 
 }  // namespace plans::api

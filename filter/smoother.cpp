@@ -109,19 +109,30 @@ void StepRecorder::folded(StateIndex i, double value, const ErrorStateEkf& ekf) 
   }
 }
 
-std::vector<std::vector<SmootherStep>> chains(std::span<const SmootherStep> stored) {
-  std::vector<std::vector<SmootherStep>> out;
-  for (const SmootherStep& s : stored) {
+std::vector<std::vector<std::size_t>> chain_indices(std::span<const SmootherStep> stored) {
+  std::vector<std::vector<std::size_t>> out;
+  for (std::size_t i = 0; i < stored.size(); ++i) {
+    const SmootherStep& s = stored[i];
     if (!s.start && !out.empty()) {
       auto& chain = out.back();
-      while (!chain.empty() && chain.back().sequence >= s.sequence) chain.pop_back();
-      if (!chain.empty() && chain.back().sequence == s.sequence - 1) {
-        chain.push_back(s);
+      while (!chain.empty() && stored[chain.back()].sequence >= s.sequence) chain.pop_back();
+      if (!chain.empty() && stored[chain.back()].sequence == s.sequence - 1) {
+        chain.push_back(i);
         continue;
       }
       if (chain.empty()) out.pop_back();
     }
-    out.push_back({s});  // a start, or an interval without its predecessor: its own epoch 0
+    out.push_back({i});  // a start, or an interval without its predecessor: its own epoch 0
+  }
+  return out;
+}
+
+std::vector<std::vector<SmootherStep>> chains(std::span<const SmootherStep> stored) {
+  std::vector<std::vector<SmootherStep>> out;
+  for (const auto& indices : chain_indices(stored)) {
+    auto& chain = out.emplace_back();
+    chain.reserve(indices.size());
+    for (const std::size_t i : indices) chain.push_back(stored[i]);
   }
   return out;
 }

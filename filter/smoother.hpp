@@ -107,6 +107,8 @@ class StepRecorder {
 // earlier sequence number replaces the ones from that number on (a replay), a start begins a new
 // chain, and an interval whose predecessor is missing begins one too (as its own epoch 0).
 std::vector<std::vector<SmootherStep>> chains(std::span<const SmootherStep> stored);
+// The same as indices into `stored`.
+std::vector<std::vector<std::size_t>> chain_indices(std::span<const SmootherStep> stored);
 
 struct SmoothedEpoch {
   double t_s = 0;

@@ -14,10 +14,13 @@ struct RowBatch {
   std::deque<FixRow> fixes;
   std::deque<EventRow> events;
   std::deque<CalibrationRow> calibration;
+  std::deque<SmootherStepRow> steps;    // the smoother's record
   std::optional<SnapshotRow> snapshot;  // only the newest: a snapshot supersedes the ones before
 
   // The rows that count against the buffer's bound (the one snapshot does not).
-  std::size_t bounded_rows() const { return track.size() + fixes.size() + events.size() + calibration.size(); }
+  std::size_t bounded_rows() const {
+    return track.size() + fixes.size() + events.size() + calibration.size() + steps.size();
+  }
   std::size_t rows() const { return bounded_rows() + (snapshot ? 1 : 0); }
   bool empty() const { return rows() == 0; }
 };

@@ -76,13 +76,15 @@ std::optional<CalibrationRow> Reader::latest_calibration(CalibrationKind kind) c
   return read_calibration(s);
 }
 
-TrackPage Reader::query_track(std::optional<UtcTime> since, std::optional<UtcTime> until, int limit) const {
+TrackPage Reader::query_track(std::optional<UtcTime> since, std::optional<UtcTime> until, int limit,
+                              bool smoothed) const {
   check_limit(limit);
   Database db = connect();
   // One row more than asked tells whether there is a next page, and where it starts.
   const int ask = limit == std::numeric_limits<int>::max() ? limit : limit + 1;
   TrackPage page;
-  page.rows = query_between<TrackRow>(db, kTrackColumns, "track", since, until, ask, read_track);
+  page.rows = query_between<TrackRow>(db, kTrackColumns, smoothed ? "smoothed_track" : "track", since, until, ask,
+                                      read_track);
   if (page.rows.size() > static_cast<std::size_t>(limit)) {
     page.next_since = page.rows.back().time;
     page.rows.pop_back();
@@ -100,6 +102,18 @@ std::vector<EventRow> Reader::query_events(std::optional<UtcTime> since, std::op
                                            int limit) const {
   Database db = connect();
   return query_between<EventRow>(db, kEventColumns, "events", since, until, limit, read_event);
+}
+
+std::vector<SmootherStepRow> Reader::query_smoother_steps(std::optional<UtcTime> since,
+                                                          std::optional<UtcTime> until) const {
+  Database db = connect();
+  const bool all = !since && !until;
+  Statement s(db, "SELECT " + std::string(kSmootherStepColumns) + " FROM smoother_steps" +
+                      (all ? "" : " WHERE time_us >= ?1 AND time_us <= ?2") + " ORDER BY id");
+  if (!all) s.bind_int(1, lower(since)).bind_int(2, upper(until));
+  std::vector<SmootherStepRow> out;
+  while (s.step()) out.push_back(read_smoother_step(s));
+  return out;
 }
 
 std::int64_t Reader::track_count() const {

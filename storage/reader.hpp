@@ -36,7 +36,12 @@ class Reader {
   std::optional<CalibrationRow> latest_calibration(CalibrationKind kind) const;
   // Rows with since <= time <= until (an absent bound is open), oldest first, at most `limit`
   // (≥ 1, else std::invalid_argument).
-  TrackPage query_track(std::optional<UtcTime> since, std::optional<UtcTime> until, int limit) const;
+  // smoothed: plansctl smooth's track (smoothed_track) instead of the filter's.
+  TrackPage query_track(std::optional<UtcTime> since, std::optional<UtcTime> until, int limit,
+                        bool smoothed = false) const;
+  // The smoother's record, in the order it was stored (nav::chains resolves replays), with
+  // since <= time <= until; rows without UTC only when neither bound is given.
+  std::vector<SmootherStepRow> query_smoother_steps(std::optional<UtcTime> since, std::optional<UtcTime> until) const;
   std::vector<FixRow> query_fixes(std::optional<UtcTime> since, std::optional<UtcTime> until, int limit) const;
   std::vector<EventRow> query_events(std::optional<UtcTime> since, std::optional<UtcTime> until,
                                      int limit) const;

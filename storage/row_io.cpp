@@ -1,6 +1,8 @@
 #include "storage/row_io.hpp"
 
 #include <array>
+#include <bit>
+#include <cstring>
 #include <stdexcept>
 
 namespace plans::storage {
@@ -36,6 +38,60 @@ std::array<double, nav::kStates * nav::kStates> row_major(const nav::StateMatrix
 
 constexpr std::string_view kCalibrationInsert = "kind, coefficients, obtained_us, method";
 
+// A block of the step's blob: the mask of non-zero values, then the values (little-endian).
+void put_u64(std::vector<std::byte>& out, std::uint64_t v) {
+  for (int i = 0; i < 8; ++i) out.push_back(static_cast<std::byte>((v >> (8 * i)) & 0xff));
+}
+void put_block(std::vector<std::byte>& out, const double* values, int n) {
+  std::uint64_t mask = 0;
+  for (int i = 0; i < n; ++i) {
+    if (values[i] != 0.0 || std::signbit(values[i])) mask |= std::uint64_t{1} << i;
+  }
+  put_u64(out, mask);
+  for (int i = 0; i < n; ++i) {
+    if (mask & (std::uint64_t{1} << i)) put_u64(out, std::bit_cast<std::uint64_t>(values[i]));
+  }
+}
+
+class BlockReader {
+ public:
+  explicit BlockReader(std::span<const std::byte> blob) : blob_(blob) {}
+  void block(double* values, int n) {
+    const std::uint64_t mask = u64();
+    for (int i = 0; i < n; ++i) values[i] = mask & (std::uint64_t{1} << i) ? std::bit_cast<double>(u64()) : 0.0;
+  }
+  bool done() const { return at_ == blob_.size(); }
+
+ private:
+  std::uint64_t u64() {
+    if (blob_.size() - at_ < 8) throw std::invalid_argument("smoother step blob too short");
+    std::uint64_t v = 0;
+    for (int i = 0; i < 8; ++i) v |= std::to_integer<std::uint64_t>(blob_[at_ + static_cast<std::size_t>(i)]) << (8 * i);
+    at_ += 8;
+    return v;
+  }
+  std::span<const std::byte> blob_;
+  std::size_t at_ = 0;
+};
+
+constexpr int kUpper = nav::kStates * (nav::kStates + 1) / 2;
+std::array<double, kUpper> upper(const nav::StateMatrix& p) {
+  std::array<double, kUpper> out{};
+  std::size_t k = 0;
+  for (int i = 0; i < nav::kStates; ++i) {
+    for (int j = i; j < nav::kStates; ++j) out[k++] = p(i, j);
+  }
+  return out;
+}
+nav::StateMatrix symmetric(const std::array<double, kUpper>& u) {
+  nav::StateMatrix p;
+  std::size_t k = 0;
+  for (int i = 0; i < nav::kStates; ++i) {
+    for (int j = i; j < nav::kStates; ++j) p(i, j) = p(j, i) = u[k++];
+  }
+  return p;
+}
+
 }  // namespace
 
 RowInserter::RowInserter(Database& db)
@@ -46,10 +102,81 @@ RowInserter::RowInserter(Database& db)
                                            "snapshot_id, " + std::string(kCalibrationInsert), 5)),
       fix_(db, insert_sql("fixes", kFixColumns, 10)),
       event_(db, insert_sql("events", kEventColumns, 3)),
-      calibration_(db, insert_sql("calibration", kCalibrationInsert, 4)) {}
+      calibration_(db, insert_sql("calibration", kCalibrationInsert, 4)),
+      step_(db, insert_sql("smoother_steps", kSmootherStepColumns, 14)),
+      smoothed_(db, insert_sql("smoothed_track", kTrackColumns, 14)) {}
 
-void RowInserter::insert(const TrackRow& r) {
-  track_.bind_int(1, to_us(r.time))
+std::vector<std::byte> encode_step(const nav::SmootherStep& s) {
+  std::vector<std::byte> out;
+  out.reserve(1200);
+  // Φ row-major, as the other matrices of the schema.
+  std::array<double, nav::kStates * nav::kStates> phi{};
+  for (int i = 0; i < nav::kStates; ++i) {
+    for (int j = 0; j < nav::kStates; ++j) phi[static_cast<std::size_t>(i * nav::kStates + j)] = s.phi(i, j);
+  }
+  put_block(out, phi.data(), nav::kStates * nav::kStates);
+  put_block(out, s.x_pred.data(), nav::kStates);
+  put_block(out, upper(s.p_pred).data(), kUpper);
+  if (s.updated) {
+    put_block(out, s.x_post.data(), nav::kStates);
+    put_block(out, upper(s.p_post).data(), kUpper);
+    put_block(out, s.x.data(), nav::kStates);
+  }
+  return out;
+}
+
+void decode_step(std::span<const std::byte> blob, nav::SmootherStep& s) {
+  BlockReader r(blob);
+  std::array<double, nav::kStates * nav::kStates> phi{};
+  r.block(phi.data(), nav::kStates * nav::kStates);
+  for (int i = 0; i < nav::kStates; ++i) {
+    for (int j = 0; j < nav::kStates; ++j) s.phi(i, j) = phi[static_cast<std::size_t>(i * nav::kStates + j)];
+  }
+  r.block(s.x_pred.data(), nav::kStates);
+  std::array<double, kUpper> u{};
+  r.block(u.data(), kUpper);
+  s.p_pred = symmetric(u);
+  if (s.updated) {
+    r.block(s.x_post.data(), nav::kStates);
+    r.block(u.data(), kUpper);
+    s.p_post = symmetric(u);
+    r.block(s.x.data(), nav::kStates);
+  } else {
+    s.x_post = s.x = s.x_pred;
+    s.p_post = s.p_pred;
+  }
+  if (!r.done()) throw std::invalid_argument("smoother step blob too long");
+}
+
+void RowInserter::insert(const SmootherStepRow& r) {
+  const nav::SmootherStep& s = r.step;
+  if (r.time) {
+    step_.bind_int(1, to_us(*r.time));
+  } else {
+    step_.bind_null(1);
+  }
+  step_.bind_int(2, s.sequence)
+      .bind_int(3, s.start ? 1 : 0)
+      .bind_int(4, s.updated ? 1 : 0)
+      .bind_real(5, s.t_start_s)
+      .bind_real(6, s.t_s)
+      .bind_real(7, s.solution.lat_rad)
+      .bind_real(8, s.solution.lon_rad)
+      .bind_real(9, s.solution.height_m)
+      .bind_real(10, s.solution.heading_rad)
+      .bind_real(11, s.solution.speed_mps)
+      .bind_text(12, gyro_mode_name(s.solution.mode))
+      .bind_text(13, r.status)
+      .bind_blob(14, encode_step(s))
+      .run();
+}
+
+void RowInserter::insert_smoothed(const TrackRow& r) { bind_track(smoothed_, r); }
+
+void RowInserter::insert(const TrackRow& r) { bind_track(track_, r); }
+
+void RowInserter::bind_track(Statement& s, const TrackRow& r) {
+  s.bind_int(1, to_us(r.time))
       .bind_real(2, r.lat_deg)
       .bind_real(3, r.lon_deg)
       .bind_real(4, r.height_m)
@@ -201,6 +328,34 @@ EventRow read_event(const Statement& s) {
   if (!parsed) bad(s, "events", "unknown kind '" + kind + "'");
   r.kind = *parsed;
   r.detail = s.column_text(2);
+  return r;
+}
+
+SmootherStepRow read_smoother_step(const Statement& s) {
+  constexpr std::string_view table = "smoother_steps";
+  SmootherStepRow r;
+  if (!s.column_is_null(0)) r.time = from_us(s.column_int(0));
+  nav::SmootherStep& st = r.step;
+  st.sequence = s.column_int(1);
+  st.start = s.column_int(2) != 0;
+  st.updated = s.column_int(3) != 0;
+  st.t_start_s = s.column_real(4);
+  st.t_s = s.column_real(5);
+  st.solution.lat_rad = s.column_real(6);
+  st.solution.lon_rad = s.column_real(7);
+  st.solution.height_m = s.column_real(8);
+  st.solution.heading_rad = s.column_real(9);
+  st.solution.speed_mps = s.column_real(10);
+  const std::string mode = s.column_text(11);
+  const auto parsed = parse_gyro_mode(mode);
+  if (!parsed) bad(s, table, "unknown gyro_mode '" + mode + "'");
+  st.solution.mode = *parsed;
+  r.status = s.column_text(12);
+  try {
+    decode_step(s.column_blob(13), st);
+  } catch (const std::invalid_argument& e) {
+    bad(s, table, e.what());
+  }
   return r;
 }
 

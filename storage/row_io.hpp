@@ -3,7 +3,10 @@
 // so a column added by a migration is added in one place.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
+#include <span>
+#include <vector>
 #include <string_view>
 
 #include "storage/rows.hpp"
@@ -20,10 +23,13 @@ class RowInserter {
   void insert(const FixRow& row);
   void insert(const EventRow& row);
   void insert(const CalibrationRow& row);
+  void insert(const SmootherStepRow& row);
+  void insert_smoothed(const TrackRow& row);
 
  private:
+  static void bind_track(Statement& s, const TrackRow& row);
   Database& db_;
-  Statement track_, snapshot_, snapshot_calibration_, fix_, event_, calibration_;
+  Statement track_, snapshot_, snapshot_calibration_, fix_, event_, calibration_, step_, smoothed_;
 };
 
 // Column lists for SELECT, in the order the read_* functions expect them from column 0.
@@ -38,6 +44,9 @@ inline constexpr std::string_view kFixColumns =
     "accepted, reason";
 inline constexpr std::string_view kEventColumns = "time_us, kind, detail";
 inline constexpr std::string_view kCalibrationColumns = "kind, coefficients, obtained_us, method";
+inline constexpr std::string_view kSmootherStepColumns =
+    "time_us, sequence, start, updated, nav_start_s, nav_time_s, lat_rad, lon_rad, height_m, heading_rad, "
+    "speed_mps, gyro_mode, status, data";
 
 // Throw StorageError (naming the table and the bad value) for text the enums do not know or a blob
 // of the wrong size: a file edited by hand or written by a newer program.
@@ -47,5 +56,14 @@ SnapshotRow read_snapshot(Database& db, const Statement& s);
 FixRow read_fix(const Statement& s);
 EventRow read_event(const Statement& s);
 CalibrationRow read_calibration(const Statement& s, int first_column = 0);
+SmootherStepRow read_smoother_step(const Statement& s);
+
+// The interval's matrices as stored in smoother_steps.data: for each of Φ (64), x_pred (8), the upper
+// triangle of p_pred (36) and, when updated, x_post, p_post's upper triangle and x, a 64-bit
+// little-endian mask of the non-zero entries followed by those entries (exact: zeros are zeros).
+std::vector<std::byte> encode_step(const nav::SmootherStep& step);
+// Fills the matrices of step (whose `updated` says what the blob holds); throws std::invalid_argument
+// for a blob of the wrong length.
+void decode_step(std::span<const std::byte> blob, nav::SmootherStep& step);
 
 }  // namespace plans::storage

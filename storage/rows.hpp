@@ -89,6 +89,15 @@ struct FixRow {
   bool operator==(const FixRow&) const = default;
 };
 
+// One interval of the filter's record for the smoother (nav::SmootherStep), with the UTC of its end
+// (none before the receiver gave UTC) and the health then.
+struct SmootherStepRow {
+  std::optional<UtcTime> time;
+  nav::SmootherStep step;
+  std::string status = "ok";  // "ok", "degraded", "fault"
+  bool operator==(const SmootherStepRow&) const = default;
+};
+
 enum class EventKind {
   mode_change,       // gyro mode changed
   dg_reset,          // directional-gyro heading reset

@@ -81,9 +81,37 @@ CREATE TABLE snapshot_calibration (  -- the calibrations in use at a snapshot
 );
 )sql";
 
-constexpr std::array<Migration, 2> kMigrations{{
+// Version 3: what the fixed-interval smoother needs (filter/smoother.hpp), and its track.
+constexpr std::string_view kVersion3 = R"sql(
+CREATE TABLE smoother_steps (     -- the filter's record, one row per interval between two epochs
+  id INTEGER PRIMARY KEY,
+  time_us INTEGER,                -- UTC at the interval's end; NULL before the receiver gave UTC
+  sequence INTEGER NOT NULL,      -- 0 at a run's start, then 1, 2, ...; a replay writes a number again
+  start INTEGER NOT NULL,         -- 1: a run's epoch 0 (only x, p_post and the solution)
+  updated INTEGER NOT NULL,       -- 1: updates in the interval (x_post, p_post, x stored)
+  nav_start_s REAL NOT NULL, nav_time_s REAL NOT NULL,  -- the filter's clock at the two epochs
+  lat_rad REAL, lon_rad REAL, height_m REAL, heading_rad REAL, speed_mps REAL,  -- the filter's solution
+  gyro_mode TEXT NOT NULL,
+  status TEXT NOT NULL,           -- ok, degraded, fault
+  data BLOB NOT NULL              -- phi, x_pred, p_pred [, x_post, p_post, x]: masked little-endian doubles
+);
+CREATE INDEX smoother_steps_time ON smoother_steps (time_us);
+CREATE TABLE smoothed_track (     -- plansctl smooth's output, the columns of track
+  id INTEGER PRIMARY KEY,
+  time_us INTEGER NOT NULL,
+  lat_deg REAL, lon_deg REAL, height_m REAL, heading_deg REAL,
+  speed_mps REAL, vn_mps REAL, ve_mps REAL,
+  sigma_north_m REAL, sigma_east_m REAL, sigma_height_m REAL, sigma_heading_deg REAL,
+  gyro_mode TEXT NOT NULL,
+  status TEXT NOT NULL
+);
+CREATE INDEX smoothed_track_time ON smoothed_track (time_us);
+)sql";
+
+constexpr std::array<Migration, 3> kMigrations{{
     {1, "track, snapshots, events and meta", kVersion1},
     {2, "fixes, calibration, calibrations in use at snapshots, time indexes", kVersion2},
+    {3, "the smoother's record and the smoothed track", kVersion3},
 }};
 static_assert(kMigrations.size() == kSchemaVersion, "one migration per version");
 

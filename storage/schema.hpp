@@ -24,7 +24,7 @@
 
 namespace plans::storage {
 
-inline constexpr int kSchemaVersion = 2;
+inline constexpr int kSchemaVersion = 3;
 
 // One forward step: from `to_version - 1` to `to_version`, in one transaction that also sets
 // user_version, so a crash mid-migration leaves the file at the old version.

@@ -51,7 +51,9 @@ UtcTime Writer::now() const {
 
 void Writer::make_room() {
   while (buffer_.bounded_rows() > options_.buffer_rows) {
-    if (!buffer_.track.empty()) {
+    if (!buffer_.steps.empty()) {  // the smoother's record goes first: the track is worth more
+      buffer_.steps.pop_front();
+    } else if (!buffer_.track.empty()) {
       buffer_.track.pop_front();
     } else if (!buffer_.fixes.empty()) {
       buffer_.fixes.pop_front();
@@ -73,6 +75,12 @@ void Writer::pushed() {
 void Writer::push(TrackRow row) {
   std::lock_guard lock(mutex_);
   buffer_.track.push_back(std::move(row));
+  pushed();
+}
+
+void Writer::push(SmootherStepRow row) {
+  std::lock_guard lock(mutex_);
+  buffer_.steps.push_back(std::move(row));
   pushed();
 }
 
@@ -127,6 +135,9 @@ RowBatch Writer::take() {
   const auto n = static_cast<std::ptrdiff_t>(std::min(options_.batch_rows, buffer_.track.size()));
   b.track.assign(std::make_move_iterator(buffer_.track.begin()), std::make_move_iterator(buffer_.track.begin() + n));
   buffer_.track.erase(buffer_.track.begin(), buffer_.track.begin() + n);
+  const auto m = static_cast<std::ptrdiff_t>(std::min(options_.batch_rows, buffer_.steps.size()));
+  b.steps.assign(std::make_move_iterator(buffer_.steps.begin()), std::make_move_iterator(buffer_.steps.begin() + m));
+  buffer_.steps.erase(buffer_.steps.begin(), buffer_.steps.begin() + m);
   b.fixes.swap(buffer_.fixes);
   b.events.swap(buffer_.events);
   b.calibration.swap(buffer_.calibration);
@@ -140,6 +151,7 @@ void Writer::put_back(RowBatch&& batch) {
   // dropped if the buffer overflows.
   prepend(buffer_.track, batch.track);
   prepend(buffer_.fixes, batch.fixes);
+  prepend(buffer_.steps, batch.steps);
   prepend(buffer_.events, batch.events);
   prepend(buffer_.calibration, batch.calibration);
   if (!buffer_.snapshot) buffer_.snapshot = std::move(batch.snapshot);  // else a newer one was pushed

@@ -93,6 +93,7 @@ class Writer {
   void push(FixRow row);
   void push(EventRow row);
   void push(CalibrationRow row);
+  void push(SmootherStepRow row);  // the smoother's record: dropped first when the buffer is full
 
   WriterStatus status() const;
   // Commits everything pushed so far, now; blocks until done or timeout. False if rows are still

@@ -99,6 +99,7 @@ CommitResult WriterSession::commit(const RowBatch& batch, std::uint64_t max_size
       for (const FixRow& f : batch.fixes) inserter_->insert(f);
       if (batch.snapshot) inserter_->insert(*batch.snapshot);
       for (const TrackRow& t : batch.track) inserter_->insert(t);
+      for (const SmootherStepRow& s : batch.steps) inserter_->insert(s);
       tx.commit();
       result.extra_rows = events.size();
     }

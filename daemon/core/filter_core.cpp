@@ -136,7 +136,17 @@ void FilterCore::take(const bus::Measurement& m) {
     last_advance_s_ = t_s;
   }
   watch(m.time);
+  drain_steps();
   emit(m.time);
+}
+
+void FilterCore::drain_steps() {
+  if (!nav_) return;
+  auto steps = nav_->take_steps();
+  if (!on_step_ || steps.empty()) return;
+  std::vector<std::string> ignored;
+  const bus::Health health = assess(ignored);
+  for (const auto& s : steps) on_step_(s, utc_at(bus::bus_time(s.t_s)), health);
 }
 
 void FilterCore::advance(bus::BusTime t) {
@@ -148,6 +158,7 @@ void FilterCore::advance(bus::BusTime t) {
     last_advance_s_ = bus::seconds(t);
   }
   watch(t);
+  drain_steps();
   emit(t);
 }
 
@@ -346,6 +357,10 @@ std::shared_ptr<const bus::Snapshot> FilterCore::snapshot() const {
 
 void FilterCore::emit_state() {
   if (on_state_ && nav_ && now_) on_state_(nav_->state(), utc_at(*now_));
+  if (nav_) {
+    nav_->close_step();
+    drain_steps();
+  }
 }
 
 void FilterCore::emit(bus::BusTime t) {

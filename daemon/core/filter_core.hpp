@@ -70,6 +70,10 @@ class FilterCore {
   // Every position fix taken once the filter runs, with its UTC (none until the receiver gave UTC).
   using FixSink = std::function<void(const nav::FixReport&, std::optional<bus::UtcTime>)>;
   using EventSink = std::function<void(const CoreEvent&)>;
+  // The smoother's record (filter/smoother.hpp) as the filter closes each interval, with the UTC of
+  // its end (none until the receiver gave UTC) and the health then. A late fix's replay sends the
+  // intervals after its checkpoint again, with the sequence numbers they had.
+  using StepSink = std::function<void(const nav::SmootherStep&, std::optional<bus::UtcTime>, bus::Health)>;
 
   // model and map may be null; if given they must outlive the core.
   FilterCore(CoreConfig config, const geomag::MagneticModel* model, const terrain::ElevationMap* map,
@@ -86,7 +90,8 @@ class FilterCore {
   void set_state_sink(StateSink sink) { on_state_ = std::move(sink); }
   void set_fix_sink(FixSink sink) { on_fix_ = std::move(sink); }
   void set_event_sink(EventSink sink) { on_event_ = std::move(sink); }
-  // The state now, to the sink (at shutdown).
+  void set_step_sink(StepSink sink) { on_step_ = std::move(sink); }
+  // The state now, to the sink, and the smoother's open interval closed (at shutdown).
   void emit_state();
   // Health from outside the filter (storage's, and the links' counters for the snapshot).
   void set_external(bus::External e) { external_ = std::move(e); }
@@ -117,6 +122,7 @@ class FilterCore {
   // The fix that gave the filter its start position, to the fix sink (used whole, compared with nothing).
   void started_by_fix(nav::Fusion type, double t_s, double lat_rad, double lon_rad, double sigma_m);
   void flagged(bus::SensorId s, bool fault, bus::BusTime t);
+  void drain_steps();  // the navigator's closed intervals to the step sink
 
   CoreConfig config_;
   const geomag::MagneticModel* model_;
@@ -126,6 +132,7 @@ class FilterCore {
   StateSink on_state_;
   FixSink on_fix_;
   EventSink on_event_;
+  StepSink on_step_;
   // What watch() saw last: the fix reported, the mode, DG resets, each watched sensor's silence, and
   // each sensor's own fault flag.
   long fixes_reported_ = 0;

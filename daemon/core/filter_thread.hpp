@@ -32,6 +32,7 @@ class FilterThread {
   // Before start(): where every fix's outcome and the filter's events go (on the filter thread).
   void set_fix_sink(FilterCore::FixSink sink) { core_.set_fix_sink(std::move(sink)); }
   void set_event_sink(FilterCore::EventSink sink) { core_.set_event_sink(std::move(sink)); }
+  void set_step_sink(FilterCore::StepSink sink) { core_.set_step_sink(std::move(sink)); }
   // Any thread: health from outside the filter (storage, links), taken by the filter at its next round.
   void set_external(bus::External e);
   // Producers push here (any thread). Never blocks; a full queue counts the drop.

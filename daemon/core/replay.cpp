@@ -112,6 +112,7 @@ ReplayResult replay(const ReplayOptions& o) {
   if (o.on_state) core.set_state_sink(o.on_state);
   if (o.on_fix) core.set_fix_sink(o.on_fix);
   if (o.on_event) core.set_event_sink(o.on_event);
+  if (o.on_step) core.set_step_sink(o.on_step);
   CanIngest can_in(o.layout);
   NmeaIngest nmea_in;
   bus::Reorderer reorder(o.reorder_window);

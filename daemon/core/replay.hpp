@@ -28,6 +28,7 @@ struct ReplayOptions {
   FilterCore::StateSink on_state;  // the full state every core.state_interval_s and at the end
   FilterCore::FixSink on_fix;      // every fix's outcome
   FilterCore::EventSink on_event;  // mode changes, DG resets, sensor faults and recoveries
+  FilterCore::StepSink on_step;    // the smoother's record
 };
 
 struct ReplayResult {

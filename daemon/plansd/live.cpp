@@ -124,6 +124,7 @@ int run_live(const config::DaemonConfig& c, daemon::Logger& log, const Reload& r
     auto journal = plansd::journal(&storage, log);
     filter.set_fix_sink(std::move(journal.on_fix));
     filter.set_event_sink(std::move(journal.on_event));
+    filter.set_step_sink(std::move(journal.on_step));
   }
   storage.restart(std::string("plansd ") + PLANS_VERSION + " started");
   filter.start();

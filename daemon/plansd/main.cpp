@@ -134,6 +134,7 @@ int replay(const Options& o, const plans::config::DaemonConfig& c, plans::daemon
   auto journal = plansd::journal(storage.get(), log);
   ro.on_fix = std::move(journal.on_fix);
   ro.on_event = std::move(journal.on_event);
+  ro.on_step = std::move(journal.on_step);
   const auto r = daemon::replay(ro);
   if (storage && !storage->flush()) log.warning("storage: not everything could be written");
   if (csv) csv->flush();

@@ -193,6 +193,10 @@ void Persistence::track(const daemon::TrackPoint& p) {
   writer_->push(std::move(r));
 }
 
+void Persistence::step(const nav::SmootherStep& s, std::optional<bus::UtcTime> utc, bus::Health health) {
+  writer_->push(storage::SmootherStepRow{utc, s, std::string(bus::name(health))});
+}
+
 void Persistence::state(const nav::NavigatorState& s, std::optional<bus::UtcTime> utc) {
   if (!utc) return;
   storage::SnapshotRow r;
@@ -208,6 +212,9 @@ Journal journal(Persistence* storage, daemon::Logger& log) {
   Journal j;
   if (storage) {
     j.on_fix = [storage](const nav::FixReport& f, std::optional<bus::UtcTime> utc) { storage->fix(f, utc); };
+    j.on_step = [storage](const nav::SmootherStep& s, std::optional<bus::UtcTime> utc, bus::Health h) {
+      storage->step(s, utc, h);
+    };
   }
   j.on_event = [storage, &log](const daemon::CoreEvent& e) {
     const std::string line = std::string(daemon::name(e.kind)) + ": " + e.detail;
@@ -247,9 +254,9 @@ std::tuple<bus::Health, std::vector<std::string>, std::string> Persistence::heal
 bool Persistence::flush() { return writer_->flush(); }
 
 api::TrackPage Persistence::query(std::optional<bus::UtcTime> since, std::optional<bus::UtcTime> until,
-                                  int limit) const {
+                                  int limit, bool smoothed) const {
   const storage::Reader reader(path_);
-  const auto page = reader.query_track(since, until, limit);
+  const auto page = reader.query_track(since, until, limit, smoothed);
   api::TrackPage out;
   for (const auto& r : page.rows) {
     out.points.push_back({r.time, r.lat_deg, r.lon_deg, r.height_m, r.heading_deg, r.speed_mps, r.sigma_north_m,

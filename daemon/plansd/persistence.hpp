@@ -31,6 +31,7 @@ class Persistence : public api::TrackSource {
   void state(const nav::NavigatorState& s, std::optional<bus::UtcTime> utc);
   void fix(const nav::FixReport& f, std::optional<bus::UtcTime> utc);
   void event(const daemon::CoreEvent& e);
+  void step(const nav::SmootherStep& s, std::optional<bus::UtcTime> utc, bus::Health health);
   // The daemon starting or stopping (a restart event), with why.
   void restart(const std::string& detail);
   // The calibrations the filter was given at start (the latest of each kind in the database).
@@ -39,8 +40,8 @@ class Persistence : public api::TrackSource {
   // started because the old one was removed is logged once and shown for a minute.
   std::tuple<bus::Health, std::vector<std::string>, std::string> health(daemon::Logger& log);
   bool flush();
-  api::TrackPage query(std::optional<bus::UtcTime> since, std::optional<bus::UtcTime> until,
-                       int limit) const override;
+  api::TrackPage query(std::optional<bus::UtcTime> since, std::optional<bus::UtcTime> until, int limit,
+                       bool smoothed) const override;
 
  private:
   std::filesystem::path path_;
@@ -71,6 +72,7 @@ std::vector<AppliedCalibration> apply_calibrations(const storage::Reader& reader
 struct Journal {
   daemon::FilterCore::FixSink on_fix;
   daemon::FilterCore::EventSink on_event;
+  daemon::FilterCore::StepSink on_step;  // the smoother's record, to storage
 };
 Journal journal(Persistence* storage, daemon::Logger& log);
 

@@ -89,23 +89,27 @@ inline std::vector<TrackPoint> sample_track(int n, bus::UtcTime start = sample_t
   return points;
 }
 
-// The track in memory, sorted by time. Read-only after construction: concurrent queries are safe.
+// The track in memory, sorted by time (the filter's and, if given, a smoothed one). Read-only after
+// construction: concurrent queries are safe.
 class MemoryTrack : public TrackSource {
  public:
-  explicit MemoryTrack(std::vector<TrackPoint> points) : points_(std::move(points)) {
-    std::sort(points_.begin(), points_.end(),
-              [](const TrackPoint& a, const TrackPoint& b) { return a.time < b.time; });
+  explicit MemoryTrack(std::vector<TrackPoint> points, std::vector<TrackPoint> smoothed = {})
+      : points_(std::move(points)), smoothed_(std::move(smoothed)) {
+    for (auto* v : {&points_, &smoothed_}) {
+      std::sort(v->begin(), v->end(), [](const TrackPoint& a, const TrackPoint& b) { return a.time < b.time; });
+    }
   }
 
-  TrackPage query(std::optional<bus::UtcTime> since, std::optional<bus::UtcTime> until,
-                  int limit) const override {
-    auto it = points_.begin();
+  TrackPage query(std::optional<bus::UtcTime> since, std::optional<bus::UtcTime> until, int limit,
+                  bool smoothed) const override {
+    const auto& points = smoothed ? smoothed_ : points_;
+    auto it = points.begin();
     if (since) {
-      it = std::lower_bound(points_.begin(), points_.end(), *since,
+      it = std::lower_bound(points.begin(), points.end(), *since,
                             [](const TrackPoint& p, bus::UtcTime t) { return p.time < t; });
     }
     TrackPage page;
-    for (; it != points_.end() && (!until || it->time <= *until); ++it) {
+    for (; it != points.end() && (!until || it->time <= *until); ++it) {
       if (static_cast<int>(page.points.size()) == limit) {
         page.next_since = it->time;
         break;
@@ -116,7 +120,7 @@ class MemoryTrack : public TrackSource {
   }
 
  private:
-  std::vector<TrackPoint> points_;
+  std::vector<TrackPoint> points_, smoothed_;
 };
 
 }  // namespace plans::api::test

@@ -18,12 +18,13 @@ using test::sample_time;
 // Records what the API asked for, and answers with one point.
 class RecordingTrack : public TrackSource {
  public:
-  TrackPage query(std::optional<bus::UtcTime> since, std::optional<bus::UtcTime> until,
-                  int limit) const override {
+  TrackPage query(std::optional<bus::UtcTime> since, std::optional<bus::UtcTime> until, int limit,
+                  bool smoothed) const override {
     ++calls;
     last_since = since;
     last_until = until;
     last_limit = limit;
+    last_smoothed = smoothed;
     if (fail) throw std::runtime_error("database is locked");
     TrackPage page;
     page.points = test::sample_track(1);
@@ -32,6 +33,7 @@ class RecordingTrack : public TrackSource {
   mutable int calls = 0;
   mutable std::optional<bus::UtcTime> last_since, last_until;
   mutable int last_limit = 0;
+  mutable bool last_smoothed = false;
   bool fail = false;
 };
 
@@ -153,7 +155,10 @@ TEST_F(Routes, BadTrackParametersAre400NamingTheParameter) {
       {{{"since", "2026-01-02T03:04:05"}}, "since: '2026-01-02T03:04:05'"},
       {{{"since", "2026-01-03T00:00:00Z"}, {"until", "2026-01-02T00:00:00Z"}},
        "since (2026-01-03T00:00:00.000000Z) is after until (2026-01-02T00:00:00.000000Z)"},
-      {{{"limt", "5"}}, "unknown parameter 'limt' (expected since, until or limit)"},
+      {{{"limt", "5"}}, "unknown parameter 'limt' (expected since, until, limit or smoothed)"},
+      {{{"smoothed", "yes"}}, "smoothed: 'yes' is not true or false"},
+      {{{"smoothed", ""}}, "smoothed: '' is not true or false"},
+      {{{"smoothed", "true"}, {"smoothed", "false"}}, "parameter 'smoothed' given more than once"},
       {{{"limit", "5"}, {"limit", "6"}}, "parameter 'limit' given more than once"},
   };
   for (const auto& c : cases) {
@@ -162,6 +167,17 @@ TEST_F(Routes, BadTrackParametersAre400NamingTheParameter) {
     EXPECT_NE(error_of(r).find(c.needle), std::string::npos) << "error: " << error_of(r);
   }
   EXPECT_EQ(source.calls, 0);  // nothing reached storage
+}
+
+TEST_F(Routes, SmoothedTrueAsksForTheSmoothedTrackAndAbsentOrFalseForTheFilters) {
+  EXPECT_EQ(track({{"smoothed", "true"}}).status, 200);
+  EXPECT_TRUE(source.last_smoothed);
+  EXPECT_EQ(track({{"smoothed", "false"}}).status, 200);
+  EXPECT_FALSE(source.last_smoothed);
+  EXPECT_EQ(track({{"smoothed", "true"}}).status, 200);
+  EXPECT_EQ(track({}).status, 200);
+  EXPECT_FALSE(source.last_smoothed);
+  EXPECT_EQ(source.calls, 4);
 }
 
 TEST_F(Routes, AFailingTrackSourceIs500WithItsMessage) {

@@ -40,7 +40,8 @@ TEST(Open, NewerSchemaIsRefusedAndTheFileIsUnchanged) {
     FAIL() << "accepted a newer schema";
   } catch (const UnusableDatabase& e) {
     const std::string what = e.what();
-    EXPECT_NE(what.find("schema version 3 is newer than this program's (2)"), std::string::npos) << what;
+    EXPECT_NE(what.find("schema version " + std::to_string(kSchemaVersion + 1) + " is newer than this program's (" +
+                        std::to_string(kSchemaVersion) + ")"), std::string::npos) << what;
     EXPECT_NE(what.find(path.string()), std::string::npos) << what;
     EXPECT_NE(what.find("create_fresh_if_unusable"), std::string::npos) << what;
   }

@@ -131,7 +131,7 @@ TEST(Reader, MissingFileOrOtherSchemaVersionIsRefused) {
     Reader r(dir / "v1.db");
     FAIL();
   } catch (const StorageError& e) {
-    EXPECT_NE(std::string(e.what()).find("schema version 1, this program reads version 2"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("schema version 1, this program reads version " + std::to_string(kSchemaVersion)), std::string::npos)
         << e.what();
   }
 }

@@ -98,7 +98,7 @@ TEST(Schema, Version1MigratesToCurrentAndKeepsItsRows) {
     EXPECT_FALSE(r.created);
     EXPECT_EQ(r.found_version, 1);
     EXPECT_EQ(schema_version(r.db), kSchemaVersion);
-    EXPECT_NE(r.notice.find("migrated from schema version 1 to 2"), std::string::npos) << r.notice;
+    EXPECT_NE(r.notice.find("migrated from schema version 1 to " + std::to_string(kSchemaVersion)), std::string::npos) << r.notice;
     EXPECT_EQ(read_meta(r.db, "vehicle_id"), "BV206-7");
     EXPECT_EQ(r.db.query_text("PRAGMA integrity_check"), "ok");
     // Version 1 files were made without auto_vacuum, and cannot change it without a VACUUM.

@@ -282,7 +282,8 @@ TEST_F(PlansdTrack, BadParametersAreJsonErrorsThatNameTheParameter) {
       {"limit=2.5", "limit: '2.5'"},
       {"limit=", "limit: ''"},
       {"since=" + t1 + "&until=" + t0, "since (" + t1 + ") is after until (" + t0 + ")"},
-      {"from=" + t0, "unknown parameter 'from' (expected since, until or limit)"},
+      {"from=" + t0, "unknown parameter 'from' (expected since, until, limit or smoothed)"},
+      {"smoothed=1", "smoothed: '1' is not true or false"},
       {"limit=5&limit=6", "parameter 'limit' given more than once"},
   };
   for (const auto& [query, message] : bad) {

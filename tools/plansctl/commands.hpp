@@ -24,6 +24,9 @@ int run_track(std::span<const std::string> args, std::ostream& out);
 // calibration list / add (--db, default /var/lib/plans/plans.db): exit 1 when the database cannot
 // be read or written; notes go to io.err.
 int run_calibration(std::span<const std::string> args, const cli::Io& io);
+// smooth (--db): the fixed-interval smoother over the stored record; exit 1 when the database cannot
+// be read or written or holds nothing to smooth.
+int run_smooth(std::span<const std::string> args, const cli::Io& io);
 
 extern const char* const geomag_help;
 extern const char* const convert_help;
@@ -32,5 +35,6 @@ extern const char* const status_help;
 extern const char* const position_help;
 extern const char* const track_help;
 extern const char* const calibration_help;
+extern const char* const smooth_help;
 
 }  // namespace plans::plansctl

@@ -19,6 +19,8 @@ Offline tools (no daemon needed):
 Database (--db FILE, default /var/lib/plans/plans.db):
   calibration  list the calibrations plansd loads at start, or add one (odometer scale, gyro
                misalignment, magnetic deviation)
+  smooth       the fixed-interval smoother over the stored drive: the smoothed track into the
+               database (served by /api/v1/track?smoothed=true) and --csv OUT
 
 Run 'plansctl COMMAND --help' for the options of a command. Add --json for machine-readable output.
 Shipped data (magnetic models, elevation, geoid) is found in $PLANS_DATA_DIR, beside the program
@@ -45,6 +47,7 @@ int main(int argc, char** argv) {
           {"position", ctl::run_position, ctl::position_help},
           {"track", ctl::run_track, ctl::track_help},
           {"calibration", ctl::run_calibration, ctl::calibration_help},
+          {"smooth", ctl::run_smooth, ctl::smooth_help},
       }};
   return plans::cli::run_main(program, argc, argv);
 }
