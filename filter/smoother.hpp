@@ -47,6 +47,7 @@ struct EpochSolution {
   double heading_rad = 0;                         // [0, 2π), +cw from true north
   double speed_mps = 0;
   GyroMode mode = GyroMode::gyrocompass;  // the status' mode (settling included)
+  bool operator==(const EpochSolution&) const = default;
 };
 
 // One interval of the filter, from epoch sequence − 1 to epoch sequence (a start: epoch 0 of a run,

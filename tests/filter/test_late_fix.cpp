@@ -86,6 +86,26 @@ void late_equals_on_time(GyroMode mode, double delay_s, double dg_reset_s) {
   // And afterwards they stay together.
   for (int i = 0; i < 600 * 4; ++i) step(f, on_time, late);
   EXPECT_LT(max_state_difference(on_time, late.navigator()), 1e-9);
+  // The smoother's record: the replay's intervals replace the ones first recorded, which gives the
+  // record of the navigator that had the fix on time.
+  const auto expected = on_time.take_steps();
+  const auto got = chains(late.take_steps());
+  ASSERT_EQ(got.size(), 1u);
+  ASSERT_EQ(got[0].size(), expected.size());
+  double worst = 0;
+  for (std::size_t k = 0; k < expected.size(); ++k) {
+    const auto& e = expected[k];
+    const auto& g = got[0][k];
+    ASSERT_EQ(g.sequence, e.sequence);
+    ASSERT_EQ(g.t_s, e.t_s);
+    ASSERT_EQ(g.updated, e.updated) << "at " << e.t_s;
+    for (const double d : {(g.phi - e.phi).cwiseAbs().maxCoeff(), (g.x_pred - e.x_pred).cwiseAbs().maxCoeff(),
+                           (g.p_pred - e.p_pred).cwiseAbs().maxCoeff(), (g.x_post - e.x_post).cwiseAbs().maxCoeff(),
+                           (g.p_post - e.p_post).cwiseAbs().maxCoeff(), (g.x - e.x).cwiseAbs().maxCoeff()}) {
+      worst = std::max(worst, d);
+    }
+  }
+  EXPECT_LT(worst, 1e-9);
 }
 
 TEST(LateFix, TenMinutesLateInGyrocompassModeEqualsOnTime) { late_equals_on_time(GyroMode::gyrocompass, 600, 3600); }

@@ -96,6 +96,35 @@ inline nav::NavigatorState navigator_state(double seed) {
   return s;
 }
 
+// An interval of the smoother's record with every matrix filled (symmetric covariances, zeros where
+// the filter has them: the pinned x4 row and column) from the seed.
+inline SmootherStepRow smoother_step_row(std::optional<UtcTime> t, std::int64_t sequence, bool updated,
+                                         double seed = 0) {
+  SmootherStepRow r;
+  r.time = t;
+  r.status = "degraded";
+  nav::SmootherStep& s = r.step;
+  s.sequence = sequence;
+  s.updated = updated;
+  s.t_start_s = 100.0 + seed;
+  s.t_s = 101.25 + seed;
+  for (int i = 0; i < nav::kStates; ++i) {
+    s.x_pred(i) = 0.1 * (i + 1) + seed;
+    s.x_post(i) = updated ? s.x_pred(i) - 0.03 * i : s.x_pred(i);
+    s.x(i) = updated && i >= nav::kSpeedFactor ? 0.0 : s.x_post(i);
+    for (int j = 0; j < nav::kStates; ++j) {
+      s.phi(i, j) = i == j ? 1.0 - 1e-4 * i : (i >= nav::kSpeedFactor && j >= nav::kGyroDrift ? 0.7 * j + seed : 0.0);
+      s.p_pred(i, j) = i == j ? 10.0 * (i + 1) + seed : 1.0 / (1 + i + j);
+    }
+  }
+  s.p_pred.row(nav::kGyroDrift).setZero();
+  s.p_pred.col(nav::kGyroDrift).setZero();
+  s.x_pred(nav::kGyroDrift) = s.x_post(nav::kGyroDrift) = s.x(nav::kGyroDrift) = 0;
+  s.p_post = updated ? nav::StateMatrix(0.5 * s.p_pred) : s.p_pred;
+  s.solution = {1.1 + seed, -1.7, 120.5, 0.5, 9.75, nav::GyroMode::directional};
+  return r;
+}
+
 inline SnapshotRow snapshot_row(UtcTime t, double seed = 0) {
   SnapshotRow r;
   r.time = t;

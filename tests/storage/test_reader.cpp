@@ -113,6 +113,40 @@ TEST(Reader, LatestSnapshotAndCalibrationAndFixesAndEvents) {
   EXPECT_EQ(events[1].detail, "baro 1");
 }
 
+TEST(Reader, SmootherStepsComeInStorageOrderWithinTheBoundsAndWithoutUtcOnlyUnbounded) {
+  TempDir dir;
+  const auto path = dir / "plans.db";
+  {
+    OpenResult r = open_or_create(path);
+    RowInserter in(r.db);
+    // Stored order is not time order after a replay: the replayed sequence 2 comes after 3.
+    in.insert(test::smoother_step_row(std::nullopt, 0, false));
+    in.insert(test::smoother_step_row(utc_s(10), 1, false));
+    in.insert(test::smoother_step_row(utc_s(12), 2, true));
+    in.insert(test::smoother_step_row(utc_s(13), 3, false));
+    in.insert(test::smoother_step_row(utc_s(11.5), 2, true, 0.5));
+  }
+  Reader reader(path);
+  auto all = reader.query_smoother_steps(std::nullopt, std::nullopt);
+  ASSERT_EQ(all.size(), 5u);
+  EXPECT_EQ(all[0].time, std::nullopt);
+  EXPECT_EQ(all[4].step.sequence, 2);
+  EXPECT_EQ(all[4].time, utc_s(11.5));
+  const auto some = reader.query_smoother_steps(utc_s(11), utc_s(12));
+  ASSERT_EQ(some.size(), 2u);
+  EXPECT_EQ(some[0].time, utc_s(12));
+  EXPECT_EQ(some[1].time, utc_s(11.5));
+}
+
+TEST(Reader, TheSmoothedTrackIsItsOwnTable) {
+  TempDir dir;
+  const auto path = dir / "plans.db";
+  fill_track(path, 5);
+  Reader reader(path);
+  EXPECT_EQ(reader.query_track(std::nullopt, std::nullopt, 10).rows.size(), 5u);
+  EXPECT_TRUE(reader.query_track(std::nullopt, std::nullopt, 10, true).rows.empty());
+}
+
 TEST(Reader, EmptyDatabaseHasNoSnapshot) {
   TempDir dir;
   { open_or_create(dir / "plans.db"); }

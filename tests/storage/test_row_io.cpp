@@ -33,6 +33,47 @@ TEST_F(RowIo, TrackRoundTrip) {
   EXPECT_EQ(back, r);
 }
 
+TEST_F(RowIo, SmootherStepRoundTripIsBitExactWithAndWithoutUpdatesAndUtc) {
+  RowInserter in(db);
+  const std::vector<SmootherStepRow> rows{test::smoother_step_row(test::utc_s(5.25), 7, true, 0.5),
+                                          test::smoother_step_row(std::nullopt, 8, false, 0.75)};
+  for (const auto& r : rows) in.insert(r);
+  Statement s(db, "SELECT " + std::string(kSmootherStepColumns) + " FROM smoother_steps ORDER BY id");
+  for (const auto& r : rows) {
+    ASSERT_TRUE(s.step());
+    const SmootherStepRow back = read_smoother_step(s);
+    EXPECT_EQ(back, r);
+    EXPECT_EQ(std::memcmp(back.step.p_post.data(), r.step.p_post.data(), sizeof(double) * 64), 0);
+  }
+  EXPECT_FALSE(s.step());
+  // Without updates the blob holds Φ, x⁻ and P⁻ only; zeros take no room.
+  const auto updated = db.query_int("SELECT length(data) FROM smoother_steps WHERE sequence = 7");
+  const auto plain = db.query_int("SELECT length(data) FROM smoother_steps WHERE sequence = 8");
+  EXPECT_LT(plain, updated);
+  EXPECT_LT(updated, (64 + 8 + 36 + 8 + 36 + 8) * 8);
+}
+
+TEST(StepBlob, NonZerosByMaskAndAMalformedBlobIsRefused) {
+  nav::SmootherStep s;
+  s.phi = nav::StateMatrix::Identity();
+  s.p_pred(2, 2) = 4.0;
+  s.x_pred(7) = -0.0;  // a negative zero is kept
+  const auto blob = encode_step(s);
+  EXPECT_EQ(blob.size(), 8 + 8 * 8 + 8 + 8 + 8 + 8u);  // Φ: mask + 8 ones; x⁻: mask + 1; P⁻: mask + 1
+  nav::SmootherStep back;
+  decode_step(blob, back);
+  EXPECT_EQ(back.phi, s.phi);
+  EXPECT_TRUE(std::signbit(back.x_pred(7)));
+  EXPECT_EQ(back.p_pred, s.p_pred);
+  EXPECT_EQ(back.p_post, s.p_pred);  // not updated: the posterior is the prior
+  auto shorter = blob;
+  shorter.pop_back();
+  EXPECT_THROW(decode_step(shorter, back), std::invalid_argument);
+  auto longer = blob;
+  longer.resize(blob.size() + 8);
+  EXPECT_THROW(decode_step(longer, back), std::invalid_argument);
+}
+
 TEST_F(RowIo, SnapshotRoundTripIsBitExact) {
   const SnapshotRow r = test::snapshot_row(test::utc_s(99.5), 0.25);
   RowInserter(db).insert(r);

@@ -134,6 +134,7 @@ TEST(Writer, EveryRowTypeComesBackAsPushed) {
   const FixRow fix{utc_s(5), FixSource::transit, 78.5, 16.25, 55, -30.5, 12.25, 1.75, false, "gate: 1.75 > 1"};
   const EventRow event{utc_s(6), EventKind::dg_reset, "x5 = 0.31 deg folded"};
   const CalibrationRow calibration{CalibrationKind::gyro_misalignment, {-0.0021}, utc_s(-7), "survey drive"};
+  const SmootherStepRow step = test::smoother_step_row(utc_s(8), 1, true, 0.25);
   {
     Writer writer(options_for(path));
     writer.push(track);
@@ -141,8 +142,9 @@ TEST(Writer, EveryRowTypeComesBackAsPushed) {
     writer.push(fix);
     writer.push(event);
     writer.push(calibration);
+    writer.push(step);
     ASSERT_TRUE(writer.flush());
-    EXPECT_EQ(writer.status().rows_written, 5u);
+    EXPECT_EQ(writer.status().rows_written, 6u);
   }
   Reader reader(path);
   EXPECT_EQ(reader.query_track(std::nullopt, std::nullopt, 10).rows, std::vector<TrackRow>{track});
@@ -150,6 +152,7 @@ TEST(Writer, EveryRowTypeComesBackAsPushed) {
   EXPECT_EQ(reader.query_fixes(std::nullopt, std::nullopt, 10), std::vector<FixRow>{fix});
   EXPECT_EQ(reader.query_events(std::nullopt, std::nullopt, 10), std::vector<EventRow>{event});
   EXPECT_EQ(reader.latest_calibration(CalibrationKind::gyro_misalignment), calibration);
+  EXPECT_EQ(reader.query_smoother_steps(std::nullopt, std::nullopt), std::vector<SmootherStepRow>{step});
 }
 
 TEST(Writer, TheDestructorFlushes) {
