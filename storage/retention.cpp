@@ -33,8 +33,9 @@ std::int64_t delete_old_snapshots(Database& db, std::int64_t cutoff_us, std::int
   return static_cast<std::int64_t>(ids.size());
 }
 
-std::int64_t delete_oldest_track(Database& db, std::int64_t budget) {
-  Statement s(db, "DELETE FROM track WHERE id IN (SELECT id FROM track ORDER BY time_us LIMIT ?1)");
+std::int64_t delete_oldest(Database& db, std::string_view table, std::int64_t budget) {
+  Statement s(db, "DELETE FROM " + std::string(table) + " WHERE id IN (SELECT id FROM " + std::string(table) +
+                      " ORDER BY time_us LIMIT ?1)");
   s.bind_int(1, budget).run();
   return db.changes();
 }
@@ -53,14 +54,16 @@ PruneStep prune_step(Database& db, const RetentionPolicy& policy, UtcTime now) {
   Transaction tx(db);
   if (policy.max_age) {
     const std::int64_t cutoff = to_us(now - *policy.max_age);
-    for (std::string_view table : {"track", "fixes", "events"}) {
+    for (std::string_view table : {"track", "fixes", "events", "smoother_steps", "smoothed_track"}) {
       if (budget > 0) budget -= delete_older(db, table, cutoff, budget);
     }
     if (budget > 0) budget -= delete_old_snapshots(db, cutoff, budget);
   }
   bool over_size = false;
   if (policy.max_bytes && budget > 0 && used_bytes(db) > *policy.max_bytes) {
-    const std::int64_t deleted = delete_oldest_track(db, budget);
+    // The smoother's record first: most of the file, and worth less than the track itself.
+    std::int64_t deleted = delete_oldest(db, "smoother_steps", budget);
+    if (deleted == 0) deleted = delete_oldest(db, "track", budget);
     budget -= deleted;
     // An empty track with the file still too big: nothing more retention may delete.
     over_size = deleted > 0 && used_bytes(db) > *policy.max_bytes;

@@ -98,6 +98,27 @@ TEST(Retention, BySizeDeletesTheOldestTrackRowsUntilUnderTheLimitAndTheFileShrin
   EXPECT_EQ(r.db.query_int("PRAGMA freelist_count"), 0);
 }
 
+TEST(Retention, BySizeTheSmoothersRecordGoesBeforeTheTrack) {
+  TempDir dir;
+  OpenResult r = open_or_create(dir / "plans.db");
+  fill(r.db, 2000, 0);
+  {
+    RowInserter in(r.db);
+    Transaction tx(r.db);
+    for (int i = 0; i < 2000; ++i) in.insert(test::smoother_step_row(utc_s(i), i, i % 3 == 0, 1e-3 * i));
+    tx.commit();
+  }
+  const std::uint64_t limit = used_bytes(r.db) * 7 / 10;
+  const RetentionPolicy policy{.max_bytes = limit, .batch_rows = 500, .vacuum_pages = 200};
+  int steps = 0;
+  while (prune_step(r.db, policy, utc_s(0)).more) ASSERT_LT(++steps, 100);
+  EXPECT_LE(used_bytes(r.db), limit);
+  EXPECT_EQ(r.db.query_int("SELECT count(*) FROM track"), 2000);
+  const std::int64_t left = r.db.query_int("SELECT count(*) FROM smoother_steps");
+  EXPECT_LT(left, 2000);
+  EXPECT_EQ(r.db.query_int("SELECT min(time_us) FROM smoother_steps"), to_us(utc_s(2000 - left)));
+}
+
 TEST(Retention, NothingToDoIsOneCheapStep) {
   TempDir dir;
   OpenResult r = open_or_create(dir / "plans.db");
