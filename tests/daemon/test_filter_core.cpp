@@ -101,6 +101,61 @@ TEST(FilterCore, UtcFromTheReceiverTimesTheTrackAndPlacesTransitFixes) {
   }
 }
 
+TEST(FilterCore, TheSmoothersRecordGoesToTheStepSinkWithUtcAndAReplayResendsIt) {
+  Drive d;
+  struct Got {
+    nav::SmootherStep step;
+    std::optional<bus::UtcTime> utc;
+    bus::Health health;
+  };
+  std::vector<Got> got;
+  d.core.set_step_sink([&](const nav::SmootherStep& s, std::optional<bus::UtcTime> utc, bus::Health h) {
+    got.push_back({s, utc, h});
+  });
+  d.run(10);
+  const bus::UtcTime utc0{std::chrono::seconds(489110400)};  // 1985-07-02T00:00:00Z
+  d.take(bus::UtcTick{utc0});
+  d.run(600);
+  ASSERT_FALSE(got.empty());
+  EXPECT_TRUE(got.front().step.start);
+  EXPECT_FALSE(got.front().utc);  // before the receiver gave UTC
+  // One interval a second, each ending a second after the last; UTC from the receiver's offset.
+  EXPECT_NEAR(static_cast<double>(got.size()), 610, 2);
+  for (std::size_t i = 1; i < got.size(); ++i) {
+    ASSERT_EQ(got[i].step.sequence, got[i - 1].step.sequence + 1);
+    ASSERT_EQ(got[i].step.t_start_s, got[i - 1].step.t_s);
+  }
+  ASSERT_TRUE(got.back().utc);
+  EXPECT_EQ(iso8601(*got.back().utc).substr(0, 19), "1985-07-02T00:09:59");
+  EXPECT_EQ(got.back().health, bus::Health::ok);
+  // A Transit-type fix 5 min late: the replay sends the intervals since its checkpoint again.
+  const auto last_sequence = got.back().step.sequence;
+  const auto then = d.track.at(d.track.size() - 301);
+  bus::TransitFix f;
+  f.closest_approach = bus::UtcTime(utc0.time_since_epoch() + std::chrono::seconds(300));
+  f.lat_rad = then.lat_deg * deg;
+  f.lon_rad = then.lon_deg * deg + 100.0 / (6.39e6 * std::cos(65.03 * deg));
+  f.max_elevation_rad = 35 * deg;
+  const auto before = got.size();
+  d.take(f);
+  ASSERT_GT(got.size(), before + 290);
+  EXPECT_LT(got[before].step.sequence, last_sequence - 290);
+  std::vector<nav::SmootherStep> steps;
+  for (const auto& g : got) steps.push_back(g.step);
+  const auto chains = nav::chains(steps);
+  ASSERT_EQ(chains.size(), 1u);
+  EXPECT_EQ(chains[0].size(), static_cast<std::size_t>(last_sequence + 1));
+  // Nothing updated the filter but the fix: the record holds its update once, at its closest approach
+  // (UTC 00:05:00, bus time 1010 + 300 s), where the replay fused it.
+  std::vector<double> updated_at;
+  for (const auto& step : chains[0]) {
+    if (step.updated) updated_at.push_back(step.t_s);
+  }
+  ASSERT_EQ(updated_at.size(), 1u);
+  EXPECT_NEAR(updated_at[0], 1310.0, 0.5);
+  for (std::size_t i = 0; i < before; ++i) EXPECT_FALSE(got[i].step.updated);
+}
+
 TEST(FilterCore, RejectionsCountAsErrorsAndASilentOdometerIsAFault) {
   Drive d;
   d.run(10);
