@@ -53,6 +53,22 @@ Errors against_truth(const std::map<std::string, Point>& track, const std::map<s
 
 std::string first_line(const std::string& text) { return text.substr(0, text.find('\n')); }
 
+// The fastest apparent speed between consecutive points (times "2026-07-DDTHH:MM:SS.mmmZ"): the
+// filter's track jumps at each fix (the saw-tooth), a smooth track moves at the vehicle's speed.
+double fastest_mps(const std::map<std::string, Point>& track) {
+  auto seconds = [](const std::string& t) {
+    return std::stoi(t.substr(8, 2)) * 86400.0 + std::stoi(t.substr(11, 2)) * 3600.0 + std::stoi(t.substr(14, 2)) * 60.0 +
+           std::stod(t.substr(17, t.size() - 18));
+  };
+  double fastest = 0;
+  for (auto a = track.begin(), b = std::next(a); b != track.end(); ++a, ++b) {
+    const double n = (b->second.lat - a->second.lat) * 111.2e3;
+    const double e = (b->second.lon - a->second.lon) * 111.3e3 * std::cos(a->second.lat * M_PI / 180);
+    fastest = std::max(fastest, std::hypot(n, e) / (seconds(b->first) - seconds(a->first)));
+  }
+  return fastest;
+}
+
 TEST(PlansdSmooth, TheSmoothedTrackOfAReplayedDriveIsCloserToTheTruthAndIsServed) {
   const auto dir = temp_dir("smooth");
   const auto session = dir / "session";
@@ -86,6 +102,11 @@ TEST(PlansdSmooth, TheSmoothedTrackOfAReplayedDriveIsCloserToTheTruthAndIsServed
   EXPECT_GT(s.compared, 6 * 3600 - 100);
   EXPECT_LT(s.rms_m, 0.7 * f.rms_m);
   EXPECT_LT(s.worst_m, f.worst_m);
+  // At 10 m/s throughout: the filter's track jumps by hundreds of metres at fixes, the smoothed not.
+  const double jump_filtered = fastest_mps(filtered), jump_smoothed = fastest_mps(smoothed);
+  std::printf("fastest apparent speed: filtered %.0f m/s, smoothed %.1f m/s\n", jump_filtered, jump_smoothed);
+  EXPECT_GT(jump_filtered, 50);
+  EXPECT_LT(jump_smoothed, 12);
 
   // Smoothing again replaces the rows rather than adding to them; a time span smooths only that.
   const auto again = run({PLANSCTL, "smooth", "--db", db.string()});
