@@ -146,19 +146,19 @@ void BM_SmoothStoredDay(benchmark::State& state) {
   std::size_t points = 0;
   for (auto _ : state) {
     const storage::Reader reader(path);
-    const auto stored = reader.query_smoother_steps(std::nullopt, std::nullopt);
     std::vector<nav::SmootherStep> all;
-    all.reserve(stored.size());
-    for (const auto& r : stored) all.push_back(r.step);
+    std::vector<storage::UtcTime> times;
+    reader.each_smoother_step(std::nullopt, std::nullopt, [&](storage::SmootherStepRow&& r) {
+      all.push_back(r.step);
+      times.push_back(*r.time);
+    });
     std::vector<storage::TrackRow> rows;
     for (const auto& indices : nav::chain_indices(all)) {
-      std::vector<nav::SmootherStep> chain;
-      for (const std::size_t i : indices) chain.push_back(all[i]);
-      const auto smoothed = nav::smooth(chain);
-      for (std::size_t k = 0; k < chain.size(); ++k) {
-        const auto s = nav::smoothed_solution(chain[k].solution, smoothed[k]);
+      const auto smoothed = nav::smooth(all, indices);
+      for (std::size_t k = 0; k < indices.size(); ++k) {
+        const auto s = nav::smoothed_solution(all[indices[k]].solution, smoothed[k]);
         storage::TrackRow row;
-        row.time = *stored[indices[k]].time;
+        row.time = times[indices[k]];
         if (!rows.empty() && rows.back().time >= row.time) continue;
         row.lat_deg = s.lat_rad / deg, row.lon_deg = s.lon_rad / deg, row.heading_deg = s.heading_rad / deg;
         row.gyro_mode = "gyrocompass", row.status = "ok";

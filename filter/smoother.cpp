@@ -138,17 +138,24 @@ std::vector<std::vector<SmootherStep>> chains(std::span<const SmootherStep> stor
 }
 
 std::vector<SmoothedEpoch> smooth(std::span<const SmootherStep> chain) {
-  std::vector<SmoothedEpoch> out(chain.size());
-  if (chain.empty()) return out;
-  for (std::size_t k = 0; k < chain.size(); ++k) {
-    out[k].t_s = chain[k].t_s;
-    out[k].x_filtered = chain[k].x;
-    out[k].p_filtered = chain[k].p_post;
+  std::vector<std::size_t> indices(chain.size());
+  for (std::size_t k = 0; k < indices.size(); ++k) indices[k] = k;
+  return smooth(chain, indices);
+}
+
+std::vector<SmoothedEpoch> smooth(std::span<const SmootherStep> stored, std::span<const std::size_t> indices) {
+  std::vector<SmoothedEpoch> out(indices.size());
+  if (indices.empty()) return out;
+  for (std::size_t k = 0; k < indices.size(); ++k) {
+    const SmootherStep& s = stored[indices[k]];
+    out[k].t_s = s.t_s;
+    out[k].x_filtered = s.x;
+    out[k].p_filtered = s.p_post;
   }
   out.back().x_smoothed = out.back().x_filtered;
   out.back().p_smoothed = out.back().p_filtered;
-  for (std::size_t k = chain.size() - 1; k-- > 0;) {
-    const SmootherStep& next = chain[k + 1];
+  for (std::size_t k = indices.size() - 1; k-- > 0;) {
+    const SmootherStep& next = stored[indices[k + 1]];
     const SmoothedEpoch& later = out[k + 1];
     SmoothedEpoch& e = out[k];
     const StateMatrix c = gain(e.p_filtered, next.phi, next.p_pred);

@@ -119,6 +119,8 @@ struct SmoothedEpoch {
 
 // RTS over one chain (chains()): one epoch per step, the first step being epoch 0.
 std::vector<SmoothedEpoch> smooth(std::span<const SmootherStep> chain);
+// The same over the chain stored[indices[0]], stored[indices[1]], … (chain_indices), without a copy.
+std::vector<SmoothedEpoch> smooth(std::span<const SmootherStep> stored, std::span<const std::size_t> indices);
 
 // The filter's solution at an epoch moved by the smoothed correction x_smoothed − x_filtered
 // (position by x7, x8 on the ellipsoid, heading by x5, speed by x6).

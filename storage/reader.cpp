@@ -106,14 +106,19 @@ std::vector<EventRow> Reader::query_events(std::optional<UtcTime> since, std::op
 
 std::vector<SmootherStepRow> Reader::query_smoother_steps(std::optional<UtcTime> since,
                                                           std::optional<UtcTime> until) const {
+  std::vector<SmootherStepRow> out;
+  each_smoother_step(since, until, [&](SmootherStepRow&& r) { out.push_back(std::move(r)); });
+  return out;
+}
+
+void Reader::each_smoother_step(std::optional<UtcTime> since, std::optional<UtcTime> until,
+                                const std::function<void(SmootherStepRow&&)>& take) const {
   Database db = connect();
   const bool all = !since && !until;
   Statement s(db, "SELECT " + std::string(kSmootherStepColumns) + " FROM smoother_steps" +
                       (all ? "" : " WHERE time_us >= ?1 AND time_us <= ?2") + " ORDER BY id");
   if (!all) s.bind_int(1, lower(since)).bind_int(2, upper(until));
-  std::vector<SmootherStepRow> out;
-  while (s.step()) out.push_back(read_smoother_step(s));
-  return out;
+  while (s.step()) take(read_smoother_step(s));
 }
 
 std::int64_t Reader::track_count() const {

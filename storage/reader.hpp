@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -42,6 +43,9 @@ class Reader {
   // The smoother's record, in the order it was stored (nav::chains resolves replays), with
   // since <= time <= until; rows without UTC only when neither bound is given.
   std::vector<SmootherStepRow> query_smoother_steps(std::optional<UtcTime> since, std::optional<UtcTime> until) const;
+  // The same, one row at a time (a day's record is a few hundred MB in memory).
+  void each_smoother_step(std::optional<UtcTime> since, std::optional<UtcTime> until,
+                          const std::function<void(SmootherStepRow&&)>& take) const;
   std::vector<FixRow> query_fixes(std::optional<UtcTime> since, std::optional<UtcTime> until, int limit) const;
   std::vector<EventRow> query_events(std::optional<UtcTime> since, std::optional<UtcTime> until,
                                      int limit) const;

@@ -50,11 +50,11 @@ std::optional<bus::UtcTime> time_option(const Options& opt, const std::string& n
   return t;
 }
 
-storage::TrackRow track_row(const storage::SmootherStepRow& stored, const nav::EpochSolution& s,
+storage::TrackRow track_row(storage::UtcTime time, const std::string& status, const nav::EpochSolution& s,
                             const nav::StateMatrix& p) {
   constexpr double deg = geodesy::deg;
   storage::TrackRow r;
-  r.time = *stored.time;
+  r.time = time;
   r.lat_deg = s.lat_rad / deg;
   r.lon_deg = s.lon_rad / deg;
   r.height_m = s.height_m;
@@ -67,7 +67,7 @@ storage::TrackRow track_row(const storage::SmootherStepRow& stored, const nav::E
   r.sigma_height_m = std::sqrt(p(nav::kMapHeight, nav::kMapHeight));
   r.sigma_heading_deg = std::sqrt(p(nav::kGyroHeading, nav::kGyroHeading)) / deg;
   r.gyro_mode = std::string(storage::gyro_mode_name(s.mode));
-  r.status = stored.status;
+  r.status = status;
   return r;
 }
 
@@ -95,25 +95,29 @@ int run_smooth(std::span<const std::string> args, const cli::Io& io) {
 
   const auto started = std::chrono::steady_clock::now();
   const storage::Reader reader(db);
-  const auto stored = reader.query_smoother_steps(since, until);
+  // The steps for chain_indices() and smooth(); each row's UTC and health beside them.
+  struct Stored {
+    std::optional<storage::UtcTime> time;
+    std::string status;
+  };
+  std::vector<nav::SmootherStep> steps;
+  std::vector<Stored> stored;
+  reader.each_smoother_step(since, until, [&](storage::SmootherStepRow&& r) {
+    steps.push_back(r.step);
+    stored.push_back({r.time, std::move(r.status)});
+  });
   const auto read_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
 
-  // chains() works on the steps; the rows' UTC and health go along by position.
-  std::vector<nav::SmootherStep> steps;
-  steps.reserve(stored.size());
-  for (const auto& r : stored) steps.push_back(r.step);
   std::vector<storage::TrackRow> rows;
   std::size_t runs = 0;
-  std::vector<nav::SmootherStep> chain;
   for (const auto& indices : nav::chain_indices(steps)) {
     ++runs;
-    chain.clear();
-    for (const std::size_t i : indices) chain.push_back(steps[i]);
-    const auto epochs = nav::smooth(chain);
-    for (std::size_t k = 0; k < chain.size(); ++k) {
+    const auto epochs = nav::smooth(steps, indices);
+    for (std::size_t k = 0; k < indices.size(); ++k) {
       const auto& row = stored[indices[k]];
       if (!row.time) continue;  // before the receiver gave UTC: no time to put it at
-      auto r = track_row(row, nav::smoothed_solution(chain[k].solution, epochs[k]), epochs[k].p_smoothed);
+      auto r = track_row(*row.time, row.status, nav::smoothed_solution(steps[indices[k]].solution, epochs[k]),
+                         epochs[k].p_smoothed);
       if (!rows.empty() && rows.back().time >= r.time) {
         // Two epochs at one UTC (an update closed an interval at the same moment): keep the later.
         if (rows.back().time == r.time) rows.back() = r;
