@@ -42,6 +42,26 @@ TEST(Summarise, IsTheRmsOverRunsAndTimeAndCountsTheEllipse) {
   EXPECT_DOUBLE_EQ(s.fix_interval_min, (1200 + 2400) / 2.0 / 60.0);
 }
 
+TEST(Summarise, TheSmoothedFiguresAreOverTheSamplesTheSmootherCoveredAndCountALargerVariance) {
+  RunResult a;
+  a.samples = {sample(60, 3, 4, 25), sample(120, 30, 40, 25), sample(180, 0, 0, 25)};
+  a.samples[0].smoothed = a.samples[1].smoothed = true;
+  a.samples[0].smoothed_north_m = 1, a.samples[0].smoothed_east_m = 1;
+  a.samples[1].smoothed_north_m = 3, a.samples[1].smoothed_east_m = 4;
+  a.samples[0].smoothed_heading_rad = 0.001;
+  a.samples[0].sp_nn = a.samples[0].sp_ee = 4;    // below the filter's 25
+  a.samples[1].sp_nn = 30, a.samples[1].sp_ee = 4;  // above it: counted
+  const auto s = summarise({a});
+  EXPECT_EQ(s.smoothed_samples, 2);
+  EXPECT_DOUBLE_EQ(s.smoothed_position_m, std::sqrt((2 + 25) / 2.0));
+  EXPECT_NEAR(s.smoothed_heading_deg, std::sqrt(1e-6 / 2) / deg, 1e-12);
+  EXPECT_EQ(s.smoothed_larger, 1);
+  EXPECT_DOUBLE_EQ(s.smoothed_nees, (2.0 / 4 + (9.0 / 30 + 16.0 / 4)) / 2);
+  const auto t = series({a});
+  EXPECT_DOUBLE_EQ(t[1].smoothed_position_m, 5.0);
+  EXPECT_DOUBLE_EQ(t[2].smoothed_position_m, 0.0);  // not covered
+}
+
 TEST(Series, IsTheRmsOverRunsAtEachTimeWithThe95PercentBound) {
   RunResult a, b;
   a.samples = {sample(60, 3, 4, 25)};
