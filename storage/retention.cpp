@@ -71,10 +71,11 @@ Range delete_old_snapshots(Database& db, std::int64_t cutoff_us, std::int64_t bu
   return r;
 }
 
-Range delete_oldest_track(Database& db, std::int64_t budget) {
-  const std::string selection = "SELECT id, time_us FROM track ORDER BY time_us LIMIT " + std::to_string(budget);
+Range delete_oldest(Database& db, std::string_view table, std::int64_t budget) {
+  const std::string selection =
+      "SELECT id, time_us FROM " + std::string(table) + " ORDER BY time_us LIMIT " + std::to_string(budget);
   const Range r = range_of(db, selection);
-  if (r.rows > 0) db.exec("DELETE FROM track WHERE id IN (SELECT id FROM (" + selection + "))");
+  if (r.rows > 0) db.exec("DELETE FROM " + std::string(table) + " WHERE id IN (SELECT id FROM (" + selection + "))");
   return r;
 }
 
@@ -106,7 +107,7 @@ PruneStep prune_step(Database& db, const RetentionPolicy& policy, UtcTime now) {
       const std::string why = "older than " + days_text(*policy.max_age) + " before " +
                               (reference == to_us(now) ? "now" : "the newest track row") + " (" +
                               iso8601(from_us(reference)) + "; [storage] retention_days)";
-      for (std::string_view table : {"track", "fixes", "events"}) {
+      for (std::string_view table : {"track", "fixes", "events", "smoother_steps", "smoothed_track"}) {
         if (budget > 0) deleted(table, delete_older(db, table, cutoff, budget), why);
       }
       if (budget > 0) deleted("snapshots", delete_old_snapshots(db, cutoff, budget), why);
@@ -114,9 +115,16 @@ PruneStep prune_step(Database& db, const RetentionPolicy& policy, UtcTime now) {
   }
   bool over_size = false;
   if (policy.max_bytes && budget > 0 && used_bytes(db) > *policy.max_bytes) {
-    const Range r = delete_oldest_track(db, budget);
-    deleted("track", r, "the database is larger than " + std::to_string(*policy.max_bytes / (1024 * 1024)) +
-                            " MiB ([storage] retention_max_mb)");
+    // The smoother's record first: most of the file, and worth less than the track itself.
+    const std::string why = "the database is larger than " + std::to_string(*policy.max_bytes / (1024 * 1024)) +
+                            " MiB ([storage] retention_max_mb)";
+    Range r = delete_oldest(db, "smoother_steps", budget);
+    if (r.rows > 0) {
+      deleted("smoother_steps", r, why);
+    } else {
+      r = delete_oldest(db, "track", budget);
+      deleted("track", r, why);
+    }
     // An empty track with the file still too big: nothing more retention may delete.
     over_size = r.rows > 0 && used_bytes(db) > *policy.max_bytes;
   }

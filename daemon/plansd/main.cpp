@@ -145,6 +145,7 @@ int replay(const Options& o, const plans::config::DaemonConfig& c, plans::daemon
   ro.on_fix = std::move(journal.on_fix);
   ro.on_event = std::move(journal.on_event);
   if (storage) storage->restart(std::string("plansd ") + PLANS_VERSION + " replay of " + o.replay->string() + " started");
+  ro.on_step = std::move(journal.on_step);
   const auto r = daemon::replay(ro);
   if (storage) storage->restart("replay of " + o.replay->string() + " finished");
   if (storage && !storage->flush()) log.warning("storage: not everything could be written");

@@ -222,6 +222,10 @@ void Persistence::track(const daemon::TrackPoint& p) {
   writer_->push(std::move(r));
 }
 
+void Persistence::step(const nav::SmootherStep& s, std::optional<bus::UtcTime> utc, bus::Health health) {
+  writer_->push(storage::SmootherStepRow{utc, s, std::string(bus::name(health))});
+}
+
 void Persistence::state(const nav::NavigatorState& s, std::optional<bus::UtcTime> utc) {
   if (!utc) return;
   seen_utc(*utc);
@@ -238,6 +242,9 @@ Journal journal(Persistence* storage, daemon::Logger& log) {
   Journal j;
   if (storage) {
     j.on_fix = [storage](const nav::FixReport& f, std::optional<bus::UtcTime> utc) { storage->fix(f, utc); };
+    j.on_step = [storage](const nav::SmootherStep& s, std::optional<bus::UtcTime> utc, bus::Health h) {
+      storage->step(s, utc, h);
+    };
   }
   j.on_event = [storage, &log](const daemon::CoreEvent& e) {
     const std::string line = std::string(daemon::name(e.kind)) + ": " + e.detail;
@@ -290,8 +297,8 @@ bool Persistence::flush() {
 }
 
 api::TrackPage Persistence::query(std::optional<bus::UtcTime> since, std::optional<bus::UtcTime> until,
-                                  int limit) const {
-  return records_.query(since, until, limit);
+                                  int limit, bool smoothed) const {
+  return records_.query(since, until, limit, smoothed);
 }
 
 }  // namespace plans::plansd

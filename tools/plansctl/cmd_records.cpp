@@ -102,7 +102,7 @@ Json fetch(Record what, const Options& opt, const Query& q) {
   if (const auto db = opt.value("db")) {
     const records::StoredRecords stored(*db);
     switch (what) {
-      case Record::track: return api::track_json(stored.query(q.since, q.until, q.limit));
+      case Record::track: return api::track_json(stored.query(q.since, q.until, q.limit, false));
       case Record::fixes: return api::fixes_json(stored.query_fixes(q.since, q.until, q.limit));
       case Record::events: return api::events_json(stored.query_events(q.since, q.until, q.limit));
     }

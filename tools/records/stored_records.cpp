@@ -24,8 +24,8 @@ api::RecordPage<Record> page_of(std::vector<Row> rows, int limit, Convert conver
 }  // namespace
 
 api::TrackPage StoredRecords::query(std::optional<bus::UtcTime> since, std::optional<bus::UtcTime> until,
-                                    int limit) const {
-  const auto page = storage::Reader(database_).query_track(since, until, limit);
+                                    int limit, bool smoothed) const {
+  const auto page = storage::Reader(database_).query_track(since, until, limit, smoothed);
   api::TrackPage out;
   for (const auto& r : page.rows) {
     out.points.push_back({r.time, r.lat_deg, r.lon_deg, r.height_m, r.heading_deg, r.speed_mps, r.sigma_north_m,

@@ -18,8 +18,8 @@ class StoredRecords : public api::TrackSource, public api::RecordSource {
   // storage::StorageError naming it.
   explicit StoredRecords(std::filesystem::path database) : database_(std::move(database)) {}
 
-  api::TrackPage query(std::optional<bus::UtcTime> since, std::optional<bus::UtcTime> until,
-                       int limit) const override;
+  api::TrackPage query(std::optional<bus::UtcTime> since, std::optional<bus::UtcTime> until, int limit,
+                       bool smoothed) const override;
   api::FixPage query_fixes(std::optional<bus::UtcTime> since, std::optional<bus::UtcTime> until,
                            int limit) const override;
   api::EventPage query_events(std::optional<bus::UtcTime> since, std::optional<bus::UtcTime> until,
