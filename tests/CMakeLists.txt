@@ -16,7 +16,8 @@ function(plans_add_tests dir)
     target_compile_definitions(${target} PRIVATE
       PLANS_TEST_DATA_DIR="${PLANS_TEST_DATA_DIR}"
       PLANS_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
-      PLANS_BINARY_DIR="${PROJECT_BINARY_DIR}")
+      PLANS_BINARY_DIR="${PROJECT_BINARY_DIR}"
+      PLANS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     plans_warnings(${target})
     gtest_discover_tests(${target} TEST_PREFIX "${dir}." DISCOVERY_TIMEOUT 60
                          PROPERTIES ENVIRONMENT "PLANS_DATA_DIR=${PLANS_DATA_BUILD_DIR}")

@@ -78,7 +78,8 @@ bool same(const nav::NavigatorConfig& a, const nav::NavigatorConfig& b) {
          same(a.magnetic_noise, b.magnetic_noise) &&
          a.magnetic_prefilter_samples == b.magnetic_prefilter_samples &&
          a.min_horizontal_field_nt == b.min_horizontal_field_nt &&
-         a.field_variation_nt == b.field_variation_nt && a.decimal_year == b.decimal_year &&
+         a.field_variation_nt == b.field_variation_nt && a.deviation_residual_rad == b.deviation_residual_rad &&
+         a.decimal_year == b.decimal_year &&
          a.field_refresh_m == b.field_refresh_m && a.field_refresh_s == b.field_refresh_s &&
          same(a.atmosphere, b.atmosphere) && a.map_baro_interval_s == b.map_baro_interval_s &&
          a.map_baro_white_sigma_m == b.map_baro_white_sigma_m &&
@@ -92,7 +93,7 @@ bool same(const nav::NavigatorConfig& a, const nav::NavigatorConfig& b) {
          a.transit_static_sigma_m == b.transit_static_sigma_m &&
          same(a.transit_model, b.transit_model) && a.transit_max_age_s == b.transit_max_age_s &&
          a.gate_sigma == b.gate_sigma && a.gyro_misalignment_rad == b.gyro_misalignment_rad &&
-         same(a.magnetic_deviation, b.magnetic_deviation);
+         same(a.magnetic_deviation, b.magnetic_deviation) && a.smoother_interval_s == b.smoother_interval_s;
 }
 
 }  // namespace plans::config::detail

@@ -86,6 +86,8 @@ const std::vector<Change>& changes() {
       [](auto& c) { c.transit_model.max_position_dop += 1; },
       [](auto& c) { c.transit_max_age_s += 1; },
       [](auto& c) { c.gate_sigma[6] += 1; },
+      [](auto& c) { c.deviation_residual_rad += 0.01; },
+      [](auto& c) { c.smoother_interval_s += 1; },
   };
   return all;
 }
@@ -104,9 +106,10 @@ TEST(Same, NoticesAChangeInAnyNavigatorField) {
 // equality.cpp names every field of these structs. A new field there must be added to same() (and,
 // if users should set it, to the schema and etc/plansd.toml); this fails to say so. Sizes on LP64.
 TEST(Same, KnowsEveryNavigatorField) {
-  // 712 with the calibrations (magnetic_deviation, gyro_misalignment_rad), which are compared but
-  // come from the database, not from keys.
-  EXPECT_EQ(sizeof(nav::NavigatorConfig), 712U) << "NavigatorConfig changed: update daemon/config";
+  // 728 with the calibrations (magnetic_deviation, gyro_misalignment_rad), which are compared but
+  // come from the database, not from keys, and deviation_residual_rad and smoother_interval_s, which
+  // are compared but have no key yet (their defaults: docs/filter-tuning.md).
+  EXPECT_EQ(sizeof(nav::NavigatorConfig), 728U) << "NavigatorConfig changed: update daemon/config";
   EXPECT_EQ(sizeof(nav::ProcessModel), 104U) << "ProcessModel changed: update daemon/config";
   EXPECT_EQ(sizeof(transit::TransitModel), 128U) << "TransitModel changed: update daemon/config";
   EXPECT_EQ(sizeof(nav::DeadReckoningConfig), 40U) << "DeadReckoningConfig changed";

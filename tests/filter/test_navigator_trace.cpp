@@ -58,7 +58,7 @@ std::vector<std::vector<double>> trace_run() {
 }
 
 std::filesystem::path committed_trace() {
-  return std::filesystem::path(__FILE__).parent_path() / "data" / "navigator_trace.csv";
+  return std::filesystem::path(PLANS_SOURCE_DIR) / "tests" / "filter" / "data" / "navigator_trace.csv";
 }
 
 TEST(NavigatorTrace, MatchesTheCommittedTrace) {

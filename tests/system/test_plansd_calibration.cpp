@@ -2,6 +2,7 @@
 // loaded at start and applied (a calibrated odometer scale replaces the configured one exactly), is
 // named in the log and the events, and travels with every snapshot; every fix is stored with what
 // the filter made of it, and the filter's events (DG resets) are stored too.
+#include <cmath>
 #include <sstream>
 
 #include "tests/system/plansd_process.hpp"
@@ -85,7 +86,12 @@ TEST(PlansdCalibration, TheLatestCalibrationIsAppliedAtStartAndFixesAndEventsAre
             std::to_string(transits));
   EXPECT_GE(std::stoi(sql(db, "SELECT count(*) FROM fixes WHERE accepted = 1")), static_cast<int>(transits) - 2);
   // Keyed by the closest approach, which the receiver reports minutes later.
-  EXPECT_EQ(sql(db, "SELECT min(time_us) FROM fixes"), "489111087000000");  // $PPLTF,001127.00 of 1985-07-02
+  // The first $PPLTF's time field (hhmmss.ss) on the session's date, 1985-07-02 (489 110 400 s).
+  const auto first_ltf = ltf.find("$PPLTF,");
+  const std::string hhmmss = ltf.substr(first_ltf + 7, ltf.find(',', first_ltf + 7) - first_ltf - 7);
+  const long long tca_cs = 489110400LL * 100 + std::stoll(hhmmss.substr(0, 2)) * 360000 +
+                           std::stoll(hhmmss.substr(2, 2)) * 6000 + std::llround(std::stod(hhmmss.substr(4)) * 100);
+  EXPECT_EQ(sql(db, "SELECT min(time_us) FROM fixes"), std::to_string(tca_cs * 10000)) << "$PPLTF," << hhmmss;
   EXPECT_EQ(sql(db, "SELECT count(*) FROM events WHERE kind = 'dg_reset'"), "2");  // hourly, 2.5 h
   if (!HasFailure()) std::filesystem::remove_all(dir);
 }
