@@ -1,6 +1,7 @@
 # The HTTP/JSON API of plansd (/api/v1/...) and the JSON form of the filter's snapshot. JSON and HTTP
 # live here, never in filter/ or bus/.
 add_library(plans_api STATIC
+  http_server.cpp
   json.cpp
   routes.cpp
   server.cpp

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "api/http_server.hpp"
 #include "api/json.hpp"
 #include "api/routes.hpp"
 
@@ -42,12 +43,13 @@ void send(httplib::Response& res, const ApiReply& reply) {
 }  // namespace
 
 struct ApiServer::Impl {
-  httplib::Server http;
+  HttpServer http;
   const bus::SnapshotPublisher& publisher;
   const TrackSource* track;
   std::atomic<bool> listen_returned{false};
 
-  Impl(const bus::SnapshotPublisher& p, const TrackSource* t) : publisher(p), track(t) {}
+  Impl(const ApiConfig& c, const bus::SnapshotPublisher& p, const TrackSource* t)
+      : http(c.connections), publisher(p), track(t) {}
 
   void respond(const httplib::Request& req, httplib::Response& res) const {
     ApiRequest request{req.method, req.path, {}};
@@ -58,7 +60,7 @@ struct ApiServer::Impl {
 
 ApiServer::ApiServer(const ApiConfig& config, const bus::SnapshotPublisher& publisher,
                      const TrackSource* track)
-    : config_(config), impl_(std::make_unique<Impl>(publisher, track)) {
+    : config_(config), impl_(std::make_unique<Impl>(config, publisher, track)) {
   Impl& impl = *impl_;
   // Every GET (and HEAD) goes to route(), which answers 404 for paths it does not serve.
   impl.http.Get(".*", [&impl](const httplib::Request& req, httplib::Response& res) {
@@ -74,6 +76,10 @@ ApiServer::ApiServer(const ApiConfig& config, const bus::SnapshotPublisher& publ
         if (res.status == 404) {
           impl.respond(req, res);
         } else {
+          // httplib's own errors (a request it could not parse, a body too large to read) leave
+          // the connection at an unknown place in the byte stream: answer, then close it.
+          HttpServer::close_after_this_request();
+          res.set_header("Connection", "close");
           send(res, {res.status, error_json(reason(res.status)), {}});
         }
         return Handled::Handled;
@@ -98,8 +104,6 @@ ApiServer::ApiServer(const ApiConfig& config, const bus::SnapshotPublisher& publ
   });
   // The API takes no request bodies; refuse big ones early instead of reading them.
   impl.http.set_payload_max_length(64 * 1024);
-  // An idle keep-alive connection holds a worker until this runs out, and stop() waits for it.
-  impl.http.set_keep_alive_timeout(1);
 }
 
 ApiServer::~ApiServer() { stop(); }
@@ -112,7 +116,7 @@ void ApiServer::start() {
   }
   started_ = true;
   errno = 0;
-  httplib::Server& http = impl_->http;
+  HttpServer& http = impl_->http;
   const int bound = config_.port == 0 ? http.bind_to_any_port(config_.host)
                     : http.bind_to_port(config_.host, config_.port) ? config_.port
                                                                     : -1;
@@ -127,6 +131,7 @@ void ApiServer::start() {
                                          : "not an address of this machine, or unresolvable"));
   }
   port_ = bound;
+  http.widen_backlog();
   Impl& impl = *impl_;
   thread_ = std::jthread([&impl] {
     impl.http.listen_after_bind();
@@ -141,6 +146,7 @@ void ApiServer::start() {
 
 void ApiServer::stop() {
   if (!thread_.joinable()) return;
+  impl_->http.begin_stop();
   impl_->http.stop();
   thread_.join();
 }

@@ -7,6 +7,7 @@
 #include <string>
 #include <thread>
 
+#include "api/limits.hpp"
 #include "api/track.hpp"
 #include "bus/snapshot.hpp"
 
@@ -15,6 +16,7 @@ namespace plans::api {
 struct ApiConfig {
   std::string host = "127.0.0.1";  // address (or name) to listen on; "0.0.0.0" for every interface
   int port = 8947;                 // TCP port 1..65535; 0 picks a free (ephemeral) port
+  ConnectionLimits connections{};  // api/limits.hpp
 };
 
 class ApiServer {

@@ -39,3 +39,11 @@ if(bench_targets)
     add_dependencies(bench can_flood)
   endif()
 endif()
+
+# api_wrk: the API's latency and connection model measured with wrk and raw sockets against a
+# server fed by a paced replay (or an external plansd). A tool, not a benchmark: run it by hand.
+if(TARGET plans_api AND TARGET plans_sim AND TARGET plans_daemon)
+  add_executable(api_wrk api_wrk.cpp)
+  target_link_libraries(api_wrk PRIVATE plans_api plans_sim plans_daemon plans_geodata)
+  plans_warnings(api_wrk)
+endif()
