@@ -10,6 +10,7 @@
 // measures a plansd already listening on 127.0.0.1:P (for before/after comparisons). Measures:
 //  1. wrk -t1 -c1 -d3s --latency /api/v1/health (one keep-alive connection: the Nagle stall),
 //  2. wrk -t2 -c4 -dS --latency /api/v1/position (4 keep-alive connections, as fast as wrk goes),
+//     and the same at a fixed 1 000 requests/s (a client of its own: Debian's wrk has no fixed rate),
 //  3. a new GET /api/v1/health while 8, 16 and 500 connections hold a half-sent request,
 //  4. 2000 malformed requests in a row, then a new GET /api/v1/health.
 #include <arpa/inet.h>
@@ -18,6 +19,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -86,6 +88,60 @@ void run(const std::string& command) {
   std::printf("\n$ %s\n", command.c_str());
   std::fflush(stdout);
   if (std::system(command.c_str()) != 0) std::printf("(wrk failed)\n");
+}
+
+// Fixed-rate load (what wrk2 does and Debian's wrk cannot): `connections` keep-alive connections,
+// each sending GET /api/v1/position on a fixed schedule, rate requests/s in all. Latency runs from
+// the moment a request was due (not when it was sent), so a stall also counts against the requests
+// it delayed.
+void fixed_rate(int port, int connections, int rate, int seconds) {
+  const auto period = std::chrono::nanoseconds(1000000000LL * connections / rate);
+  const auto start = Clock::now() + std::chrono::milliseconds(100);
+  const auto end = start + std::chrono::seconds(seconds);
+  std::vector<std::vector<double>> lat(static_cast<std::size_t>(connections));
+  std::atomic<int> failures{0};
+  {
+    std::vector<std::jthread> threads;
+    for (int c = 0; c < connections; ++c) {
+      threads.emplace_back([&, c] {
+        const int fd = connect_to(port);
+        const std::string req = "GET /api/v1/position HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n";
+        auto due = start + period * c / connections;
+        std::string buf;
+        while (due < end && fd >= 0) {
+          std::this_thread::sleep_until(due);
+          if (::send(fd, req.data(), req.size(), MSG_NOSIGNAL) < 0) break;
+          buf.clear();
+          bool complete = false;
+          while (!complete) {
+            char chunk[8192];
+            const ssize_t n = ::recv(fd, chunk, sizeof chunk, 0);
+            if (n <= 0) break;
+            buf.append(chunk, static_cast<std::size_t>(n));
+            const auto head = buf.find("\r\n\r\n");
+            const auto cl = buf.find("Content-Length: ");
+            complete = head != std::string::npos && cl < head &&
+                       buf.size() >= head + 4 + std::stoul(buf.substr(cl + 16));
+          }
+          if (!complete || buf.compare(0, 12, "HTTP/1.1 200") != 0) {
+            ++failures;
+            break;
+          }
+          lat[static_cast<std::size_t>(c)].push_back(std::chrono::duration<double, std::micro>(Clock::now() - due).count());
+          due += period;
+        }
+        if (fd >= 0) ::close(fd);
+      });
+    }
+  }
+  std::vector<double> all;
+  for (const auto& l : lat) all.insert(all.end(), l.begin(), l.end());
+  std::sort(all.begin(), all.end());
+  const auto q = [&](double f) { return all.empty() ? 0.0 : all[std::min(all.size() - 1, static_cast<std::size_t>(f * static_cast<double>(all.size())))]; };
+  std::printf("\nfixed rate: %d requests/s of GET /api/v1/position over %d keep-alive connections for %d s: "
+              "%zu answered, %d failed\n  latency from the due time: p50 %.0f us, p90 %.0f us, p99 %.0f us, "
+              "p99.9 %.0f us, max %.0f us\n", rate, connections, seconds, all.size(), failures.load(), q(0.5), q(0.9),
+              q(0.99), q(0.999), all.empty() ? 0.0 : all.back());
 }
 
 void stuck_clients(int port, int n) {
@@ -195,6 +251,7 @@ int main(int argc, char** argv) {
   const auto t0 = Clock::now();
   run("wrk -t1 -c1 -d3s --latency " + url + "/api/v1/health");
   run("wrk -t2 -c4 -d" + std::to_string(seconds) + "s --latency " + url + "/api/v1/position");
+  fixed_rate(port, 4, 1000, seconds);
   if (!external) {
     const double s = std::chrono::duration<double>(Clock::now() - t0).count();
     std::printf("(the filter published %.0f snapshots/s meanwhile)\n", static_cast<double>(snapshots - before) / s);
