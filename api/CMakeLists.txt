@@ -5,6 +5,7 @@ add_library(plans_api STATIC
   json.cpp
   routes.cpp
   server.cpp
+  stream.cpp
   time.cpp)
 target_include_directories(plans_api PUBLIC ${PROJECT_SOURCE_DIR})
 # Debian packages cpp-httplib as a compiled library (libcpp-httplib.so) whose header declares classes

@@ -28,6 +28,28 @@ double lon_deg_pm180(double lon_rad) {
 
 }  // namespace
 
+Json fix_json(const nav::FixReport& f, const std::optional<bus::UtcTime>& time) {
+  return Json{{"time", time_or_null(time)},
+              {"source", f.type == nav::Fusion::transit ? "transit" : "gnss"},
+              {"lat_deg", f.lat_rad * kRadToDeg},
+              {"lon_deg", lon_deg_pm180(f.lon_rad)},
+              {"sigma_m", f.sigma_m},
+              {"innovation_north_m", f.innovation_north_m},
+              {"innovation_east_m", f.innovation_east_m},
+              {"test_ratio", f.test_ratio},
+              {"accepted", f.accepted},
+              {"reason", f.reason},
+              {"sequence", f.sequence}};
+}
+
+Json event_json(const std::optional<bus::UtcTime>& time, std::string_view kind, std::string_view detail) {
+  Json j;
+  j["time"] = time_or_null(time);
+  j["kind"] = kind;
+  j["detail"] = detail;
+  return j;
+}
+
 double heading_deg_0_360(double heading_rad) {
   double d = std::fmod(heading_rad * kRadToDeg, 360.0);
   if (d < 0) d += 360.0;

@@ -10,6 +10,7 @@
 
 #include "api/track.hpp"
 #include "bus/snapshot.hpp"
+#include "filter/navigator.hpp"
 
 namespace plans::api {
 
@@ -49,6 +50,15 @@ Json track_point_json(const TrackPoint& p);
 // GET /api/v1/track: {"points": [...]}. Additions: count, and next_since (µs, exact) when the page
 // was cut by its limit.
 Json track_json(const TrackPage& page);
+
+// The live stream's `fix` (every position fix the filter took, as the fixes table keeps it): time
+// (the fix's; null without UTC), source "gnss"|"transit", lat_deg, lon_deg, sigma_m,
+// innovation_north_m, innovation_east_m (fix − prediction, m), test_ratio, accepted, reason (empty
+// when accepted). Addition: sequence.
+Json fix_json(const nav::FixReport& f, const std::optional<bus::UtcTime>& time);
+// The live stream's `event` (as the events table keeps it): time, kind (mode_change, dg_reset,
+// sensor_fault, sensor_recovery), detail.
+Json event_json(const std::optional<bus::UtcTime>& time, std::string_view kind, std::string_view detail);
 
 // {"error": message}
 Json error_json(std::string_view message);

@@ -17,7 +17,8 @@ constexpr std::string_view kPosition = "/api/v1/position";
 constexpr std::string_view kState = "/api/v1/state";
 constexpr std::string_view kHealth = "/api/v1/health";
 constexpr std::string_view kTrack = "/api/v1/track";
-constexpr std::array<std::string_view, 4> kPaths{kPosition, kState, kHealth, kTrack};
+constexpr std::string_view kStream = "/api/v1/stream";  // answered by the server itself (api/stream.hpp)
+constexpr std::array<std::string_view, 5> kPaths{kPosition, kState, kHealth, kTrack, kStream};
 
 ApiReply error(int status, std::string_view message) { return {status, error_json(message), {}}; }
 

@@ -4,6 +4,9 @@
 #include <sys/socket.h>
 
 #include <atomic>
+#include <condition_variable>
+#include <mutex>
+#include <stop_token>
 #include <cerrno>
 #include <chrono>
 #include <cstring>
@@ -42,14 +45,97 @@ void send(httplib::Response& res, const ApiReply& reply) {
 
 }  // namespace
 
+void publish_fix(StreamHub& hub, const nav::FixReport& f, const std::optional<bus::UtcTime>& time) {
+  if (!hub.empty()) hub.publish("fix", fix_json(f, time));
+}
+
+void publish_event(StreamHub& hub, const std::optional<bus::UtcTime>& time, std::string_view kind,
+                   std::string_view detail) {
+  if (!hub.empty()) hub.publish("event", event_json(time, kind, detail));
+}
+
 struct ApiServer::Impl {
   HttpServer http;
   const bus::SnapshotPublisher& publisher;
   const TrackSource* track;
+  std::unique_ptr<StreamHub> own_hub;
+  StreamHub& hub;
+  const int max_stream_clients;
   std::atomic<bool> listen_returned{false};
 
-  Impl(const ApiConfig& c, const bus::SnapshotPublisher& p, const TrackSource* t)
-      : http(c.connections), publisher(p), track(t) {}
+  Impl(const ApiConfig& c, const bus::SnapshotPublisher& p, const TrackSource* t, StreamHub* stream)
+      : http(c.connections),
+        publisher(p),
+        track(t),
+        own_hub(stream ? nullptr : std::make_unique<StreamHub>(c.max_stream_clients)),
+        hub(stream ? *stream : *own_hub),
+        max_stream_clients(c.max_stream_clients) {}
+
+  // GET /api/v1/stream: Server-Sent Events until the client goes, falls behind (its queue
+  // overflows: dropped) or the server stops. Runs on the connection's own thread.
+  void stream(httplib::Response& res) {
+    auto sub = hub.subscribe();
+    if (!sub) {
+      send(res, {503, error_json("the live stream has " + std::to_string(max_stream_clients) +
+                                 " clients, its limit ([api] max_stream_clients); try again later"), {}});
+      return;
+    }
+    // The first frames at once: the health now and, once there is one, the position.
+    if (const auto s = publisher.latest()) {
+      sub->offer(sse_frame("health", health_json(*s)));
+      if (s->initialised) sub->offer(sse_frame("position", position_json(*s)));
+    }
+    res.set_header("Cache-Control", "no-store");
+    HttpServer& h = http;
+    res.set_chunked_content_provider(
+        "text/event-stream",
+        [sub, &h, quiet_s = 0](std::size_t, httplib::DataSink& sink) mutable {
+          if (h.stopping()) return false;
+          auto frames = sub->take(std::chrono::seconds(1));
+          if (!frames) return false;  // dropped for falling behind, or closed
+          if (!frames->empty()) {
+            quiet_s = 0;
+          } else if (++quiet_s >= 15) {  // a comment now and then keeps proxies and NATs from timing out
+            quiet_s = 0;
+            frames->push_back(": keep-alive\n\n");
+          }
+          for (const auto& f : *frames) {
+            if (!sink.write(f.data(), f.size())) return false;
+          }
+          return true;
+        },
+        [this, sub](bool) { hub.unsubscribe(sub); });
+  }
+
+  // The stream's periodic frames: position each second, health when its status or problems
+  // change and every 10 s. Nothing is built while nobody listens.
+  void tick(std::stop_token stop) {
+    std::mutex m;
+    std::condition_variable_any cv;
+    std::string last_health;
+    auto health_at = std::chrono::steady_clock::now();
+    for (;;) {
+      {
+        std::unique_lock lock(m);
+        if (cv.wait_for(lock, stop, std::chrono::seconds(1), [] { return false; })) return;
+        if (stop.stop_requested()) return;
+      }
+      const auto s = publisher.latest();
+      if (hub.empty() || !s) {
+        last_health.clear();
+        continue;
+      }
+      if (s->initialised) hub.publish("position", position_json(*s));
+      Json health = health_json(*s);
+      std::string key = health["status"].dump() + health["problems"].dump();
+      const auto now = std::chrono::steady_clock::now();
+      if (key != last_health || now - health_at >= std::chrono::seconds(10)) {
+        hub.publish("health", health);
+        last_health = std::move(key);
+        health_at = now;
+      }
+    }
+  }
 
   void respond(const httplib::Request& req, httplib::Response& res) const {
     ApiRequest request{req.method, req.path, {}};
@@ -59,9 +145,10 @@ struct ApiServer::Impl {
 };
 
 ApiServer::ApiServer(const ApiConfig& config, const bus::SnapshotPublisher& publisher,
-                     const TrackSource* track)
-    : config_(config), impl_(std::make_unique<Impl>(config, publisher, track)) {
+                     const TrackSource* track, StreamHub* stream)
+    : config_(config), impl_(std::make_unique<Impl>(config, publisher, track, stream)) {
   Impl& impl = *impl_;
+  impl.http.Get("/api/v1/stream", [&impl](const httplib::Request&, httplib::Response& res) { impl.stream(res); });
   // Every GET (and HEAD) goes to route(), which answers 404 for paths it does not serve.
   impl.http.Get(".*", [&impl](const httplib::Request& req, httplib::Response& res) {
     impl.respond(req, res);
@@ -142,11 +229,16 @@ void ApiServer::start() {
   while (!impl.http.is_running() && !impl.listen_returned) {
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
+  ticker_ = std::jthread([&impl](std::stop_token stop) { impl.tick(stop); });
 }
+
+StreamHub& ApiServer::stream() { return impl_->hub; }
 
 void ApiServer::stop() {
   if (!thread_.joinable()) return;
+  ticker_ = {};  // requests stop and joins
   impl_->http.begin_stop();
+  impl_->hub.close_all();
   impl_->http.stop();
   thread_.join();
 }

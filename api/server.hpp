@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "api/limits.hpp"
+#include "api/stream.hpp"
 #include "api/track.hpp"
 #include "bus/snapshot.hpp"
 
@@ -17,13 +18,23 @@ struct ApiConfig {
   std::string host = "127.0.0.1";  // address (or name) to listen on; "0.0.0.0" for every interface
   int port = 8947;                 // TCP port 1..65535; 0 picks a free (ephemeral) port
   ConnectionLimits connections{};  // api/limits.hpp
+  int max_stream_clients = 16;      // GET /api/v1/stream subscribers at once; past it 503
 };
+
+// The live stream's `fix` and `event` frames, from whichever thread has them (the filter thread):
+// built and queued only when someone is subscribed, never waiting for a subscriber.
+void publish_fix(StreamHub& hub, const nav::FixReport& f, const std::optional<bus::UtcTime>& time);
+void publish_event(StreamHub& hub, const std::optional<bus::UtcTime>& time, std::string_view kind,
+                   std::string_view detail);
 
 class ApiServer {
  public:
-  // publisher and track (null: no track storage, /track answers 503) must outlive the server.
+  // publisher and track (null: no track storage, /track answers 503) must outlive the server, and
+  // so must stream if given: the hub events and fixes are published to (publish_fix/publish_event
+  // below), which may outlive the server so that the filter thread can hold it; without one the
+  // server has its own, of config.max_stream_clients subscribers.
   ApiServer(const ApiConfig& config, const bus::SnapshotPublisher& publisher,
-            const TrackSource* track = nullptr);
+            const TrackSource* track = nullptr, StreamHub* stream = nullptr);
   ~ApiServer();  // stops
   ApiServer(const ApiServer&) = delete;
   ApiServer& operator=(const ApiServer&) = delete;
@@ -37,6 +48,7 @@ class ApiServer {
   void stop();
   // The bound port (the ephemeral one when configured with 0); 0 before start().
   int port() const { return port_; }
+  StreamHub& stream();
 
  private:
   struct Impl;
@@ -44,7 +56,8 @@ class ApiServer {
   std::unique_ptr<Impl> impl_;
   int port_ = 0;
   bool started_ = false;
-  std::jthread thread_;  // last: joined before impl_ (the httplib server it runs) goes away
+  std::jthread thread_;  // joined before impl_ (the httplib server it runs) goes away
+  std::jthread ticker_;  // the stream's 1 Hz position and its health frames
 };
 
 }  // namespace plans::api

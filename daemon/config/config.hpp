@@ -84,6 +84,7 @@ struct ListenAddress {
 struct ApiConfig {
   bool enabled = true;
   ListenAddress listen;  // TOML: listen = "HOST:PORT" or "[IPv6]:PORT"
+  int max_stream_clients = 16;  // GET /api/v1/stream clients at once (1..1024); past it 503
   bool operator==(const ApiConfig&) const = default;
 };
 

@@ -222,6 +222,7 @@ void walk(Visitor& v, DaemonConfig& c) {
     std::string listen = before;
     v.text("listen", listen, "\"HOST:PORT\" or \"[IPv6]:PORT\"", check_listen_address);
     if (listen != before) c.api.listen = parse_listen_address(listen);  // checked by the reader
+    v.whole("max_stream_clients", c.api.max_stream_clients, ints(1, 1024));
   });
   v.table("storage", [&] {
     StorageConfig& s = c.storage;

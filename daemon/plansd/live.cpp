@@ -114,6 +114,8 @@ int run_live(const config::DaemonConfig& c, daemon::Logger& log, const Reload& r
   auto core = core_config(c);
   Persistence storage(c, core, log);  // decides resume or cold start into core
   bus::SnapshotPublisher publisher;
+  // The live stream's subscribers: before the filter, which publishes its events and fixes to it.
+  api::StreamHub stream(c.api.max_stream_clients);
   daemon::FilterThread filter(core, &data->model, &data->map, c.bus.queue_capacity,
                               std::chrono::microseconds(std::llround(c.bus.reorder_window_s * 1e6)), publisher,
                               [&storage](const daemon::TrackPoint& p) { storage.track(p); });
@@ -122,8 +124,15 @@ int run_live(const config::DaemonConfig& c, daemon::Logger& log, const Reload& r
   });
   {
     auto journal = plansd::journal(&storage, log);
-    filter.set_fix_sink(std::move(journal.on_fix));
-    filter.set_event_sink(std::move(journal.on_event));
+    filter.set_fix_sink([&stream, on_fix = std::move(journal.on_fix)](const nav::FixReport& f,
+                                                                      std::optional<bus::UtcTime> utc) {
+      if (on_fix) on_fix(f, utc);
+      api::publish_fix(stream, f, utc);
+    });
+    filter.set_event_sink([&stream, on_event = std::move(journal.on_event)](const daemon::CoreEvent& e) {
+      on_event(e);
+      api::publish_event(stream, e.time, daemon::name(e.kind), e.detail);
+    });
   }
   storage.restart(std::string("plansd ") + PLANS_VERSION + " started");
   filter.start();
@@ -192,8 +201,9 @@ int run_live(const config::DaemonConfig& c, daemon::Logger& log, const Reload& r
 
   std::unique_ptr<api::ApiServer> server;
   if (c.api.enabled) {
-    server = std::make_unique<api::ApiServer>(api::ApiConfig{c.api.listen.host, c.api.listen.port}, publisher,
-                                              &storage);
+    api::ApiConfig ac{c.api.listen.host, c.api.listen.port};
+    ac.max_stream_clients = c.api.max_stream_clients;
+    server = std::make_unique<api::ApiServer>(ac, publisher, &storage, &stream);
     server->start();
     log.info("API listening on " + config::format_listen_address(c.api.listen) + " (port " +
              std::to_string(server->port()) + ")");

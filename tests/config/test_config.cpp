@@ -125,6 +125,7 @@ TEST(Defaults, AreTheContractValues) {
   EXPECT_EQ(c.bus.reorder_window_s, 0.5);
   EXPECT_TRUE(c.api.enabled);
   EXPECT_EQ(format_listen_address(c.api.listen), "127.0.0.1:8947");
+  EXPECT_EQ(c.api.max_stream_clients, 16);
   EXPECT_EQ(c.storage.database, "/var/lib/plans/plans.db");
   EXPECT_EQ(c.storage.track_interval_s, 1.0);
   EXPECT_EQ(c.storage.snapshot_interval_s, 60.0);
@@ -157,6 +158,7 @@ reorder_window_s = 0
 [api]
 enabled = false
 listen = "[::1]:9000"
+max_stream_clients = 3
 [storage]
 database = "/tmp/x.db"
 track_interval_s = 0.25
@@ -184,6 +186,7 @@ dir = "/var/lib/plans/sessions/1"
   EXPECT_FALSE(c.api.enabled);
   EXPECT_EQ(c.api.listen.host, "::1");
   EXPECT_EQ(c.api.listen.port, 9000);
+  EXPECT_EQ(c.api.max_stream_clients, 3);
   EXPECT_EQ(c.storage.database, "/tmp/x.db");
   EXPECT_EQ(c.storage.track_interval_s, 0.25);
   EXPECT_EQ(c.storage.snapshot_interval_s, 10.0);

@@ -52,6 +52,8 @@ TEST(Errors, WrongType) {
             "test.toml:2:1: can.enabled: expected true or false, got 1");
   EXPECT_EQ(error_of("[storage]\nretention_days = 1.5\n"),
             "test.toml:2:1: storage.retention_days: expected an integer in [1, 36500], got 1.5");
+  EXPECT_EQ(error_of("[api]\nmax_stream_clients = 0\n"),
+            "test.toml:2:1: api.max_stream_clients: expected an integer in [1, 1024], got 0");
   EXPECT_EQ(error_of("can = 3\n"), "test.toml:1:1: can: expected a table, got 3");
   EXPECT_EQ(error_of("[filter.process]\nmap_height = 50\n"),
             "test.toml:2:1: filter.process.map_height: expected a table, got 50");
