@@ -3,6 +3,7 @@
 add_library(plans_api STATIC
   http_server.cpp
   json.cpp
+  metrics.cpp
   routes.cpp
   server.cpp
   stream.cpp

@@ -18,7 +18,8 @@ constexpr std::string_view kState = "/api/v1/state";
 constexpr std::string_view kHealth = "/api/v1/health";
 constexpr std::string_view kTrack = "/api/v1/track";
 constexpr std::string_view kStream = "/api/v1/stream";  // answered by the server itself (api/stream.hpp)
-constexpr std::array<std::string_view, 5> kPaths{kPosition, kState, kHealth, kTrack, kStream};
+constexpr std::string_view kMetrics = "/metrics";     // answered by the server itself (api/metrics.hpp)
+constexpr std::array<std::string_view, 6> kPaths{kPosition, kState, kHealth, kTrack, kStream, kMetrics};
 
 ApiReply error(int status, std::string_view message) { return {status, error_json(message), {}}; }
 

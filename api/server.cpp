@@ -3,6 +3,7 @@
 #include <httplib.h>
 #include <sys/socket.h>
 
+#include <array>
 #include <atomic>
 #include <condition_variable>
 #include <mutex>
@@ -62,6 +63,22 @@ struct ApiServer::Impl {
   StreamHub& hub;
   const int max_stream_clients;
   std::atomic<bool> listen_returned{false};
+  std::array<std::atomic<std::uint64_t>, 600> responses{};  // by status code, for /metrics
+  DaemonMetricsSource metrics_source;
+
+  std::string metrics() const {
+    ApiCounters c;
+    for (std::size_t i = 0; i < responses.size(); ++i) c.responses[i] = responses[i].load(std::memory_order_relaxed);
+    const ConnectionCounters& k = http.counters();
+    c.connections_accepted = static_cast<std::uint64_t>(k.accepted.load());
+    c.connections_refused = static_cast<std::uint64_t>(k.refused.load());
+    c.request_timeouts = static_cast<std::uint64_t>(k.timed_out.load());
+    c.connections_open = k.open.load();
+    c.stream_clients = hub.clients();
+    c.stream_dropped = hub.dropped();
+    const auto s = publisher.latest();
+    return metrics_text(s.get(), c, metrics_source ? metrics_source() : DaemonMetrics{});
+  }
 
   Impl(const ApiConfig& c, const bus::SnapshotPublisher& p, const TrackSource* t, StreamHub* stream)
       : http(c.connections),
@@ -149,6 +166,15 @@ ApiServer::ApiServer(const ApiConfig& config, const bus::SnapshotPublisher& publ
     : config_(config), impl_(std::make_unique<Impl>(config, publisher, track, stream)) {
   Impl& impl = *impl_;
   impl.http.Get("/api/v1/stream", [&impl](const httplib::Request&, httplib::Response& res) { impl.stream(res); });
+  impl.http.Get("/metrics", [&impl](const httplib::Request&, httplib::Response& res) {
+    res.set_header("Cache-Control", "no-store");
+    res.set_content(impl.metrics(), "text/plain; version=0.0.4; charset=utf-8");
+  });
+  impl.http.set_logger([&impl](const httplib::Request&, const httplib::Response& res) {
+    if (res.status >= 100 && res.status < 600) {
+      impl.responses[static_cast<std::size_t>(res.status)].fetch_add(1, std::memory_order_relaxed);
+    }
+  });
   // Every GET (and HEAD) goes to route(), which answers 404 for paths it does not serve.
   impl.http.Get(".*", [&impl](const httplib::Request& req, httplib::Response& res) {
     impl.respond(req, res);
@@ -233,6 +259,11 @@ void ApiServer::start() {
 }
 
 StreamHub& ApiServer::stream() { return impl_->hub; }
+
+void ApiServer::set_metrics_source(DaemonMetricsSource source) {
+  if (started_) throw std::logic_error("ApiServer::set_metrics_source after start");
+  impl_->metrics_source = std::move(source);
+}
 
 void ApiServer::stop() {
   if (!thread_.joinable()) return;

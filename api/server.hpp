@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "api/limits.hpp"
+#include "api/metrics.hpp"
 #include "api/stream.hpp"
 #include "api/track.hpp"
 #include "bus/snapshot.hpp"
@@ -49,6 +50,9 @@ class ApiServer {
   // The bound port (the ephemeral one when configured with 0); 0 before start().
   int port() const { return port_; }
   StreamHub& stream();
+  // Before start(): what /metrics adds beyond the snapshot (storage, bus queue, filter steps);
+  // called on a worker thread at each scrape, so it must be thread-safe and quick.
+  void set_metrics_source(DaemonMetricsSource source);
 
  private:
   struct Impl;

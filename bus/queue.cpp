@@ -48,6 +48,11 @@ void MeasurementQueue::close() {
   ready_.notify_all();
 }
 
+std::size_t MeasurementQueue::depth() const {
+  std::lock_guard lock(mutex_);
+  return items_.size();
+}
+
 std::uint64_t MeasurementQueue::overflow() const {
   std::lock_guard lock(mutex_);
   return overflow_;

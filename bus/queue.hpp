@@ -24,6 +24,7 @@ class MeasurementQueue {
   bool pop_all(std::vector<Measurement>& out, std::chrono::milliseconds timeout);
   void close();
   std::uint64_t overflow() const;
+  std::size_t depth() const;  // queued now, not yet taken by the consumer
   std::size_t capacity() const { return capacity_; }
 
  private:

@@ -34,6 +34,11 @@ void FilterThread::stop() {
   if (thread_.joinable()) thread_.join();
 }
 
+FilterThread::StepStats FilterThread::step_stats() const {
+  return {steps_.load(std::memory_order_relaxed), static_cast<double>(step_ns_total_.load(std::memory_order_relaxed)) * 1e-9,
+          static_cast<double>(step_ns_max_.load(std::memory_order_relaxed)) * 1e-9};
+}
+
 void FilterThread::set_external(bus::External e) {
   std::lock_guard lock(external_mutex_);
   external_ = std::move(e);
@@ -42,7 +47,15 @@ void FilterThread::set_external(bus::External e) {
 void FilterThread::run(std::stop_token stop) {
   std::vector<bus::Measurement> in, due;
   auto deliver = [&] {
-    for (const auto& m : due) core_.take(m);
+    for (const auto& m : due) {
+      const auto t0 = std::chrono::steady_clock::now();
+      core_.take(m);
+      const auto ns = static_cast<std::uint64_t>(
+          std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - t0).count());
+      step_ns_total_.fetch_add(ns, std::memory_order_relaxed);
+      if (ns > step_ns_max_.load(std::memory_order_relaxed)) step_ns_max_.store(ns, std::memory_order_relaxed);
+      steps_.fetch_add(1, std::memory_order_relaxed);
+    }
     delivered_ += due.size();
     due.clear();
     core_.set_bus_stats({delivered_, queue_.overflow(), reorder_.reordered(), reorder_.late()});

@@ -4,6 +4,7 @@
 // The bus clock live is CLOCK_MONOTONIC (steady_clock): a wall-clock jump changes nothing here.
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <memory>
 #include <mutex>
@@ -40,6 +41,13 @@ class FilterThread {
   // Closes the queue, fuses what is left, publishes the final snapshot and joins.
   void stop();
   std::shared_ptr<const bus::Snapshot> final_snapshot() const { return final_; }
+  // Any thread: the time the filter spent fusing measurements (FilterCore::take), for /metrics.
+  struct StepStats {
+    std::uint64_t steps = 0;     // measurements fused
+    double seconds_total = 0;    // wall time in take(), summed
+    double seconds_max = 0;      // the longest single take()
+  };
+  StepStats step_stats() const;
 
  private:
   void run(std::stop_token stop);
@@ -50,6 +58,7 @@ class FilterThread {
   FilterCore core_;
   bus::Reorderer reorder_;
   std::uint64_t delivered_ = 0;
+  std::atomic<std::uint64_t> step_ns_total_{0}, step_ns_max_{0}, steps_{0};
   std::shared_ptr<const bus::Snapshot> final_;
   std::mutex external_mutex_;
   std::optional<bus::External> external_;

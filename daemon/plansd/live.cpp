@@ -204,6 +204,15 @@ int run_live(const config::DaemonConfig& c, daemon::Logger& log, const Reload& r
     api::ApiConfig ac{c.api.listen.host, c.api.listen.port};
     ac.max_stream_clients = c.api.max_stream_clients;
     server = std::make_unique<api::ApiServer>(ac, publisher, &storage, &stream);
+    server->set_metrics_source([&storage, &filter] {
+      api::DaemonMetrics m;
+      const auto w = storage.writer_status();
+      m.storage = api::DaemonMetrics::Storage{w.rows_written, w.dropped_rows, w.pending_rows, w.ok};
+      m.bus_queue = api::DaemonMetrics::Queue{filter.queue().depth(), filter.queue().capacity()};
+      const auto steps = filter.step_stats();
+      m.filter_steps = api::DaemonMetrics::Steps{steps.steps, steps.seconds_total, steps.seconds_max};
+      return m;
+    });
     server->start();
     log.info("API listening on " + config::format_listen_address(c.api.listen) + " (port " +
              std::to_string(server->port()) + ")");

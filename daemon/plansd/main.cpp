@@ -41,6 +41,11 @@ extended Kalman filter; the solution is served over HTTP/JSON (default 127.0.0.1
   --print-config      print the effective configuration as TOML and exit
   --help, --version
 
+API (GET; api/README.md): /api/v1/position, /state, /health, /track?since=&until=&limit=,
+/api/v1/stream (Server-Sent Events: position 1 Hz, health, event, fix; at most
+[api] max_stream_clients), /metrics (Prometheus text). A connection that has not sent its whole
+request within 2 s is closed; past 1024 open connections a new one is answered 503 at once.
+
 Signals: SIGTERM/SIGINT stop gracefully; SIGHUP reads the configuration again and applies what can
 change while running ([log] level, [receiver] aiding, [record] dir; the recording's files are
 reopened, for logrotate); other changes are logged as needing a restart.

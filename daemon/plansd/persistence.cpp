@@ -246,6 +246,8 @@ std::tuple<bus::Health, std::vector<std::string>, std::string> Persistence::heal
 
 bool Persistence::flush() { return writer_->flush(); }
 
+storage::WriterStatus Persistence::writer_status() const { return writer_->status(); }
+
 api::TrackPage Persistence::query(std::optional<bus::UtcTime> since, std::optional<bus::UtcTime> until,
                                   int limit) const {
   const storage::Reader reader(path_);

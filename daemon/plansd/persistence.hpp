@@ -39,6 +39,7 @@ class Persistence : public api::TrackSource {
   // started because the old one was removed is logged once and shown for a minute.
   std::tuple<bus::Health, std::vector<std::string>, std::string> health(daemon::Logger& log);
   bool flush();
+  storage::WriterStatus writer_status() const;  // for /metrics: rows written, waiting, dropped
   api::TrackPage query(std::optional<bus::UtcTime> since, std::optional<bus::UtcTime> until,
                        int limit) const override;
 

@@ -9,6 +9,7 @@
 #include <cstring>
 
 #include "bridges/nmea/encoder.hpp"
+#include "tests/api/socket_client.hpp"
 #include "tests/system/plansd_process.hpp"
 
 namespace plans::system_test {
@@ -228,6 +229,53 @@ TEST(PlansdLive, PingsSystemdsWatchdogWhenAskedTo) {
   EXPECT_GE(pings, 5);  // every 200 ms: a third of WatchdogSec
   EXPECT_EQ(d.stop(SIGINT), 0) << d.log();
   EXPECT_NE(d.log().find("stopping on SIGINT"), std::string::npos);
+  std::filesystem::remove_all(dir);
+}
+
+// The live stream of a running plansd, read by a raw client and by curl: the health at once, the
+// receiver's fixes as `fix` frames, the 1 Hz position, and 503 past [api] max_stream_clients.
+TEST(PlansdLive, StreamsHealthFixesAndPositionToABoundedNumberOfClients) {
+  const auto dir = temp_dir("live-stream");
+  Pty pty;
+  const int port = free_port();
+  write_file(dir / "plansd.toml", "[can]\nenabled = false\n[receiver]\ndevice = \"" + pty.slave_path +
+                                      "\"\nbaud = 9600\n[api]\nlisten = \"127.0.0.1:" + std::to_string(port) +
+                                      "\"\nmax_stream_clients = 2\n[storage]\ndatabase = \"" +
+                                      (dir / "plans.db").string() + "\"\n");
+  Plansd d(PLANSD, {"--config", (dir / "plansd.toml").string()});
+  ASSERT_TRUE(d.wait_for("plansd started")) << d.log();
+  api::test::Conn client(port);
+  ASSERT_TRUE(client.send("GET /api/v1/stream HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n"));
+  std::string got;
+  const auto has = [&](const std::string& needle) { return got.find(needle) != std::string::npos; };
+  got = client.read_until(std::chrono::seconds(5), nullptr, [](const std::string& s) {
+    return s.find("event: health\n") != std::string::npos;
+  });
+  ASSERT_TRUE(has("event: health\ndata: {\"status\":\"fault\"")) << got;
+
+  // curl, a second client, gets the same; a third (while curl holds its place) gets 503.
+  std::thread curl([&] {
+    const auto r = run({"curl", "-sN", "--max-time", "4", "http://127.0.0.1:" + std::to_string(port) + "/api/v1/stream"});
+    EXPECT_NE(r.output.find("event: health\ndata: {"), std::string::npos) << r.output;
+  });
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  int status = 0;
+  EXPECT_FALSE(get_json(port, "/api/v1/stream", &status));
+  EXPECT_EQ(status, 503);
+
+  double tod = 12 * 3600.0;
+  for (int i = 0; i < 5; ++i, tod += 1.0) {
+    pty.write(cycle(tod, 74.7, -95.0));
+    got += client.read_until(std::chrono::seconds(1), nullptr, [](const std::string&) { return false; });
+  }
+  got += client.read_until(std::chrono::seconds(3), nullptr, [&](const std::string& more) {
+    return (got + more).find("event: position\n") != std::string::npos;
+  });
+  curl.join();
+  EXPECT_TRUE(has("event: fix\ndata: {\"time\":\"2026-12-14T12:00:0")) << got;
+  EXPECT_TRUE(has("\"source\":\"gnss\",\"lat_deg\":74.7")) << got;
+  EXPECT_TRUE(has("event: position\ndata: {\"time\":\"2026-12-14T12")) << got;
+  EXPECT_EQ(d.stop(), 0) << d.log();
   std::filesystem::remove_all(dir);
 }
 
