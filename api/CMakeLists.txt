@@ -1,9 +1,12 @@
 # The HTTP/JSON API of plansd (/api/v1/...) and the JSON form of the filter's snapshot. JSON and HTTP
 # live here, never in filter/ or bus/.
 add_library(plans_api STATIC
+  http_server.cpp
   json.cpp
+  metrics.cpp
   routes.cpp
   server.cpp
+  stream.cpp
   time.cpp)
 target_include_directories(plans_api PUBLIC ${PROJECT_SOURCE_DIR})
 # Debian packages cpp-httplib as a compiled library (libcpp-httplib.so) whose header declares classes

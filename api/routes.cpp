@@ -19,7 +19,10 @@ constexpr std::string_view kHealth = "/api/v1/health";
 constexpr std::string_view kTrack = "/api/v1/track";
 constexpr std::string_view kFixes = "/api/v1/fixes";
 constexpr std::string_view kEvents = "/api/v1/events";
-constexpr std::array<std::string_view, 6> kPaths{kPosition, kState, kHealth, kTrack, kFixes, kEvents};
+constexpr std::string_view kStream = "/api/v1/stream";  // answered by the server itself (api/stream.hpp)
+constexpr std::string_view kMetrics = "/metrics";     // answered by the server itself (api/metrics.hpp)
+constexpr std::array<std::string_view, 8> kPaths{kPosition, kState, kHealth, kTrack,
+                                                 kFixes,    kEvents, kStream, kMetrics};
 
 ApiReply error(int status, std::string_view message) { return {status, error_json(message), {}}; }
 

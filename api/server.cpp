@@ -3,12 +3,17 @@
 #include <httplib.h>
 #include <sys/socket.h>
 
+#include <array>
 #include <atomic>
+#include <condition_variable>
+#include <mutex>
+#include <stop_token>
 #include <cerrno>
 #include <chrono>
 #include <cstring>
 #include <stdexcept>
 
+#include "api/http_server.hpp"
 #include "api/json.hpp"
 #include "api/routes.hpp"
 
@@ -41,15 +46,116 @@ void send(httplib::Response& res, const ApiReply& reply) {
 
 }  // namespace
 
+void publish_fix(StreamHub& hub, const nav::FixReport& f, const std::optional<bus::UtcTime>& time) {
+  if (!hub.empty()) hub.publish("fix", fix_json(f, time));
+}
+
+void publish_event(StreamHub& hub, const std::optional<bus::UtcTime>& time, std::string_view kind,
+                   std::string_view detail) {
+  if (!hub.empty()) hub.publish("event", event_json(time, kind, detail));
+}
+
 struct ApiServer::Impl {
-  httplib::Server http;
+  HttpServer http;
   const bus::SnapshotPublisher& publisher;
   const TrackSource* track;
   const RecordSource* records;
+  std::unique_ptr<StreamHub> own_hub;
+  StreamHub& hub;
+  const int max_stream_clients;
   std::atomic<bool> listen_returned{false};
+  std::array<std::atomic<std::uint64_t>, 600> responses{};  // by status code, for /metrics
+  DaemonMetricsSource metrics_source;
 
-  Impl(const bus::SnapshotPublisher& p, const TrackSource* t, const RecordSource* r)
-      : publisher(p), track(t), records(r) {}
+  std::string metrics() const {
+    ApiCounters c;
+    for (std::size_t i = 0; i < responses.size(); ++i) c.responses[i] = responses[i].load(std::memory_order_relaxed);
+    const ConnectionCounters& k = http.counters();
+    c.connections_accepted = static_cast<std::uint64_t>(k.accepted.load());
+    c.connections_refused = static_cast<std::uint64_t>(k.refused.load());
+    c.request_timeouts = static_cast<std::uint64_t>(k.timed_out.load());
+    c.connections_open = k.open.load();
+    c.stream_clients = hub.clients();
+    c.stream_dropped = hub.dropped();
+    const auto s = publisher.latest();
+    return metrics_text(s.get(), c, metrics_source ? metrics_source() : DaemonMetrics{});
+  }
+
+  Impl(const ApiConfig& c, const bus::SnapshotPublisher& p, const TrackSource* t, const RecordSource* r,
+       StreamHub* stream)
+      : http(c.connections),
+        publisher(p),
+        track(t),
+        records(r),
+        own_hub(stream ? nullptr : std::make_unique<StreamHub>(c.max_stream_clients)),
+        hub(stream ? *stream : *own_hub),
+        max_stream_clients(c.max_stream_clients) {}
+
+  // GET /api/v1/stream: Server-Sent Events until the client goes, falls behind (its queue
+  // overflows: dropped) or the server stops. Runs on the connection's own thread.
+  void stream(httplib::Response& res) {
+    auto sub = hub.subscribe();
+    if (!sub) {
+      send(res, {503, error_json("the live stream has " + std::to_string(max_stream_clients) +
+                                 " clients, its limit ([api] max_stream_clients); try again later"), {}});
+      return;
+    }
+    // The first frames at once: the health now and, once there is one, the position.
+    if (const auto s = publisher.latest()) {
+      sub->offer(sse_frame("health", health_json(*s)));
+      if (s->initialised) sub->offer(sse_frame("position", position_json(*s)));
+    }
+    res.set_header("Cache-Control", "no-store");
+    HttpServer& h = http;
+    res.set_chunked_content_provider(
+        "text/event-stream",
+        [sub, &h, quiet_s = 0](std::size_t, httplib::DataSink& sink) mutable {
+          if (h.stopping()) return false;
+          auto frames = sub->take(std::chrono::seconds(1));
+          if (!frames) return false;  // dropped for falling behind, or closed
+          if (!frames->empty()) {
+            quiet_s = 0;
+          } else if (++quiet_s >= 15) {  // a comment now and then keeps proxies and NATs from timing out
+            quiet_s = 0;
+            frames->push_back(": keep-alive\n\n");
+          }
+          for (const auto& f : *frames) {
+            if (!sink.write(f.data(), f.size())) return false;
+          }
+          return true;
+        },
+        [this, sub](bool) { hub.unsubscribe(sub); });
+  }
+
+  // The stream's periodic frames: position each second, health when its status or problems
+  // change and every 10 s. Nothing is built while nobody listens.
+  void tick(std::stop_token stop) {
+    std::mutex m;
+    std::condition_variable_any cv;
+    std::string last_health;
+    auto health_at = std::chrono::steady_clock::now();
+    for (;;) {
+      {
+        std::unique_lock lock(m);
+        if (cv.wait_for(lock, stop, std::chrono::seconds(1), [] { return false; })) return;
+        if (stop.stop_requested()) return;
+      }
+      const auto s = publisher.latest();
+      if (hub.empty() || !s) {
+        last_health.clear();
+        continue;
+      }
+      if (s->initialised) hub.publish("position", position_json(*s));
+      Json health = health_json(*s);
+      std::string key = health["status"].dump() + health["problems"].dump();
+      const auto now = std::chrono::steady_clock::now();
+      if (key != last_health || now - health_at >= std::chrono::seconds(10)) {
+        hub.publish("health", health);
+        last_health = std::move(key);
+        health_at = now;
+      }
+    }
+  }
 
   void respond(const httplib::Request& req, httplib::Response& res) const {
     ApiRequest request{req.method, req.path, {}};
@@ -59,9 +165,19 @@ struct ApiServer::Impl {
 };
 
 ApiServer::ApiServer(const ApiConfig& config, const bus::SnapshotPublisher& publisher,
-                     const TrackSource* track, const RecordSource* records)
-    : config_(config), impl_(std::make_unique<Impl>(publisher, track, records)) {
+                     const TrackSource* track, const RecordSource* records, StreamHub* stream)
+    : config_(config), impl_(std::make_unique<Impl>(config, publisher, track, records, stream)) {
   Impl& impl = *impl_;
+  impl.http.Get("/api/v1/stream", [&impl](const httplib::Request&, httplib::Response& res) { impl.stream(res); });
+  impl.http.Get("/metrics", [&impl](const httplib::Request&, httplib::Response& res) {
+    res.set_header("Cache-Control", "no-store");
+    res.set_content(impl.metrics(), "text/plain; version=0.0.4; charset=utf-8");
+  });
+  impl.http.set_logger([&impl](const httplib::Request&, const httplib::Response& res) {
+    if (res.status >= 100 && res.status < 600) {
+      impl.responses[static_cast<std::size_t>(res.status)].fetch_add(1, std::memory_order_relaxed);
+    }
+  });
   // Every GET (and HEAD) goes to route(), which answers 404 for paths it does not serve.
   impl.http.Get(".*", [&impl](const httplib::Request& req, httplib::Response& res) {
     impl.respond(req, res);
@@ -76,6 +192,10 @@ ApiServer::ApiServer(const ApiConfig& config, const bus::SnapshotPublisher& publ
         if (res.status == 404) {
           impl.respond(req, res);
         } else {
+          // httplib's own errors (a request it could not parse, a body too large to read) leave
+          // the connection at an unknown place in the byte stream: answer, then close it.
+          HttpServer::close_after_this_request();
+          res.set_header("Connection", "close");
           send(res, {res.status, error_json(reason(res.status)), {}});
         }
         return Handled::Handled;
@@ -100,8 +220,6 @@ ApiServer::ApiServer(const ApiConfig& config, const bus::SnapshotPublisher& publ
   });
   // The API takes no request bodies; refuse big ones early instead of reading them.
   impl.http.set_payload_max_length(64 * 1024);
-  // An idle keep-alive connection holds a worker until this runs out, and stop() waits for it.
-  impl.http.set_keep_alive_timeout(1);
 }
 
 ApiServer::~ApiServer() { stop(); }
@@ -114,7 +232,7 @@ void ApiServer::start() {
   }
   started_ = true;
   errno = 0;
-  httplib::Server& http = impl_->http;
+  HttpServer& http = impl_->http;
   const int bound = config_.port == 0 ? http.bind_to_any_port(config_.host)
                     : http.bind_to_port(config_.host, config_.port) ? config_.port
                                                                     : -1;
@@ -129,6 +247,7 @@ void ApiServer::start() {
                                          : "not an address of this machine, or unresolvable"));
   }
   port_ = bound;
+  http.widen_backlog();
   Impl& impl = *impl_;
   thread_ = std::jthread([&impl] {
     impl.http.listen_after_bind();
@@ -139,10 +258,21 @@ void ApiServer::start() {
   while (!impl.http.is_running() && !impl.listen_returned) {
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
+  ticker_ = std::jthread([&impl](std::stop_token stop) { impl.tick(stop); });
+}
+
+StreamHub& ApiServer::stream() { return impl_->hub; }
+
+void ApiServer::set_metrics_source(DaemonMetricsSource source) {
+  if (started_) throw std::logic_error("ApiServer::set_metrics_source after start");
+  impl_->metrics_source = std::move(source);
 }
 
 void ApiServer::stop() {
   if (!thread_.joinable()) return;
+  ticker_ = {};  // requests stop and joins
+  impl_->http.begin_stop();
+  impl_->hub.close_all();
   impl_->http.stop();
   thread_.join();
 }

@@ -296,6 +296,8 @@ bool Persistence::flush() {
   return writer_->flush();
 }
 
+storage::WriterStatus Persistence::writer_status() const { return writer_->status(); }
+
 api::TrackPage Persistence::query(std::optional<bus::UtcTime> since, std::optional<bus::UtcTime> until,
                                   int limit, bool smoothed) const {
   return records_.query(since, until, limit, smoothed);
