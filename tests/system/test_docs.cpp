@@ -2,6 +2,9 @@
 // a file outside the tree, every repository path a document names exists, the CAN guide covers every
 // frame of bridges/plans.dbc with its rate, the CSV formats are the programs' own, and the install
 // table of docs/operations.md is what `cmake --install` puts where.
+// GCC 12 warns falsely inside std::regex's std::function under -fsanitize (-Wmaybe-uninitialized in
+// bits/std_function.h, GCC bug 105562), which -Werror would make an error in the sanitizer build.
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <regex>
 
 #include "daemon/core/filter_core.hpp"

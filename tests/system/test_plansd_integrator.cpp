@@ -2,6 +2,9 @@
 // as processes: a simulated hour (plans-sim record) stored by `plansd --replay --db`, then plansd
 // live on the same file; a recording with bad lines; health with silent sensors and a configured
 // start; the record read back with plansctl, from the API and from the file.
+// GCC 12 warns falsely inside std::regex's std::function under -fsanitize (-Wmaybe-uninitialized in
+// bits/std_function.h, GCC bug 105562), which -Werror would make an error in the sanitizer build.
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <algorithm>
 #include <regex>
 #include <sstream>
