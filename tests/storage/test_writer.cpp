@@ -214,12 +214,22 @@ TEST(Writer, RetentionRunsBetweenCommits) {
   EXPECT_TRUE(s.ok);
   EXPECT_EQ(Reader(path).query_track(std::nullopt, std::nullopt, 1).rows.front().time, utc_s(9899));
   // Every step's deletion was told to the log and stored as an event.
-  ASSERT_TRUE(eventually([&] {
+  // A step deletes what is old when it runs, at most a batch (500): it may run while rows are still
+  // being written, so the steps' counts vary, but they add up to every row deleted.
+  const auto told = [&] {
     const std::lock_guard lock(lines_mutex);
-    return !lines.empty();
-  }));
+    long long deleted = 0;
+    for (const auto& line : lines) {
+      if (line.rfind("retention: deleted ", 0) != 0 || line.find(" track row") == std::string::npos) return -1LL;
+      const auto rows = std::stoll(line.substr(19));
+      if (rows <= 0 || rows > 500) return -1LL;
+      deleted += rows;
+    }
+    return deleted;
+  };
+  EXPECT_TRUE(eventually([&] { return told() == 4899; })) << told();
   const std::lock_guard lock(lines_mutex);
-  EXPECT_EQ(lines.front().rfind("retention: deleted 500 track rows from ", 0), 0u) << lines.front();
+  ASSERT_FALSE(lines.empty());
   const auto events = Reader(path).query_events(std::nullopt, std::nullopt, 100);
   ASSERT_FALSE(events.empty());
   EXPECT_EQ(events.front().kind, EventKind::retention);
