@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/scratch_dir.hpp"
 #include "filter/late_fix.hpp"
 #include "filter/smoother.hpp"
 #include "sim/random.hpp"
@@ -104,25 +105,7 @@ void BM_SmoothDayInMemory(benchmark::State& state) {
 }
 BENCHMARK(BM_SmoothDayInMemory)->Unit(benchmark::kSecond)->Iterations(3);
 
-class ScratchDir {
- public:
-  ScratchDir() {
-    const char* base = std::getenv("TMPDIR");
-    std::string pattern = std::string(base != nullptr && *base != '\0' ? base : "/tmp") + "/plans-bench-XXXXXX";
-    if (::mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("mkdtemp failed: " + pattern);
-    path_ = pattern;
-  }
-  ~ScratchDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  ScratchDir(const ScratchDir&) = delete;
-  ScratchDir& operator=(const ScratchDir&) = delete;
-  fs::path operator/(const char* name) const { return path_ / name; }
-
- private:
-  fs::path path_;
-};
+using plans::bench::ScratchDir;
 
 // What plansctl smooth does with a stored day, less the CSV.
 void BM_SmoothStoredDay(benchmark::State& state) {

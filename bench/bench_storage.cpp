@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <string>
 
+#include "bench/scratch_dir.hpp"
 #include "storage/schema.hpp"
 #include "storage/writer.hpp"
 
@@ -16,25 +17,7 @@ namespace {
 using namespace plans::storage;
 namespace fs = std::filesystem;
 
-class ScratchDir {
- public:
-  ScratchDir() {
-    const char* base = std::getenv("TMPDIR");
-    std::string pattern = std::string(base != nullptr && *base != '\0' ? base : "/tmp") + "/plans-bench-XXXXXX";
-    if (::mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("mkdtemp failed: " + pattern);
-    path_ = pattern;
-  }
-  ~ScratchDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  ScratchDir(const ScratchDir&) = delete;
-  ScratchDir& operator=(const ScratchDir&) = delete;
-  fs::path operator/(const char* name) const { return path_ / name; }
-
- private:
-  fs::path path_;
-};
+using plans::bench::ScratchDir;
 
 UtcTime start_time() { return UtcTime(std::chrono::seconds(1767225600)); }  // 2026-01-01T00:00:00Z
 
