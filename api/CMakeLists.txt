@@ -1,6 +1,8 @@
 # The HTTP/JSON API of plansd (/api/v1/...) and the JSON form of the filter's snapshot. JSON and HTTP
 # live here, never in filter/ or bus/.
 add_library(plans_api STATIC
+  auth.cpp
+  endpoints.cpp
   http_server.cpp
   json.cpp
   metrics.cpp

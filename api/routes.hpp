@@ -2,6 +2,7 @@
 // validation and the error documents. The server (api/server.hpp) only adapts HTTP to this.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -17,15 +18,41 @@ inline constexpr int kDefaultTrackLimit = 1000;  // points per /track page when 
 inline constexpr int kMaxTrackLimit = 10000;
 
 struct ApiRequest {
+  using Params = std::vector<std::pair<std::string, std::string>>;
+  ApiRequest() = default;
+  ApiRequest(std::string method_, std::string path_, Params params_ = {})
+      : method(std::move(method_)), path(std::move(path_)), params(std::move(params_)) {}
+
   std::string method;  // "GET", "POST", …
   std::string path;    // without the query, e.g. "/api/v1/track"
   std::vector<std::pair<std::string, std::string>> params;  // the URL-decoded query
+  std::string body;          // the request body (writes), as received
+  std::string content_type;  // its Content-Type header, "" when absent
+  // The {name} segments of the endpoint's path pattern (api/endpoints.hpp), e.g. {"id", "3"}.
+  std::vector<std::pair<std::string, std::string>> path_params;
 };
 
 struct ApiReply {
+  ApiReply() = default;
+  ApiReply(int status_, Json body_, std::string allow_ = {})
+      : status(status_), body(std::move(body_)), allow(std::move(allow_)) {}
+  // A document that is not JSON (below).
+  static ApiReply text(std::string document, std::string type, std::string file = {}) {
+    ApiReply r;
+    r.raw = std::move(document);
+    r.content_type = std::move(type);
+    r.filename = std::move(file);
+    return r;
+  }
+
   int status = 200;
-  Json body;           // always an object; {"error": "..."} when status >= 400
+  Json body;           // an object; {"error": "..."} when status >= 400 (unless `raw` is set)
   std::string allow;   // the Allow header of a 405 ("GET, HEAD"), empty otherwise
+  // A document that is not JSON (GPX, GeoJSON with its own type): sent as is with `content_type`
+  // instead of `body`; `filename` (optional) becomes a Content-Disposition attachment name.
+  std::optional<std::string> raw;
+  std::string content_type;
+  std::string filename;
 };
 
 // Answers one request from the latest snapshot (and the track source, which may be null when no

@@ -28,7 +28,7 @@ constexpr const char* kJson = "application/json";
 std::string reason(int status) {
   switch (status) {
     case 400: return "bad request (malformed or unsupported request line or headers)";
-    case 413: return "request body too large (the API takes no request bodies)";
+    case 413: return "request body too large (at most 64 KiB of JSON, 4 MiB for a GPX import)";
     case 414: return "request URI too long";
     case 416: return "requested range not satisfiable";
     case 500: return "internal server error";
@@ -41,6 +41,13 @@ void send(httplib::Response& res, const ApiReply& reply) {
   if (!reply.allow.empty()) res.set_header("Allow", reply.allow);
   // Every answer is the state of one moment: a cache would only serve a stale position.
   res.set_header("Cache-Control", "no-store");
+  if (reply.raw) {
+    if (!reply.filename.empty()) {
+      res.set_header("Content-Disposition", "attachment; filename=\"" + reply.filename + "\"");
+    }
+    res.set_content(*reply.raw, reply.content_type.empty() ? "application/octet-stream" : reply.content_type);
+    return;
+  }
   res.set_content(reply.body.dump(), kJson);
 }
 
@@ -66,6 +73,8 @@ struct ApiServer::Impl {
   std::atomic<bool> listen_returned{false};
   std::array<std::atomic<std::uint64_t>, 600> responses{};  // by status code, for /metrics
   DaemonMetricsSource metrics_source;
+  Endpoints endpoints;
+  AuthConfig auth;
 
   std::string metrics() const {
     ApiCounters c;
@@ -89,7 +98,8 @@ struct ApiServer::Impl {
         records(r),
         own_hub(stream ? nullptr : std::make_unique<StreamHub>(c.max_stream_clients)),
         hub(stream ? *stream : *own_hub),
-        max_stream_clients(c.max_stream_clients) {}
+        max_stream_clients(c.max_stream_clients),
+        auth(c.auth) {}
 
   // GET /api/v1/stream: Server-Sent Events until the client goes, falls behind (its queue
   // overflows: dropped) or the server stops. Runs on the connection's own thread.
@@ -157,9 +167,32 @@ struct ApiServer::Impl {
     }
   }
 
+  // Sends the 401/403 when the request lacks the token it needs (api/auth.hpp).
+  bool refused(const httplib::Request& req, httplib::Response& res) const {
+    const auto refusal = authorize(auth, req.method, req.get_header_value("Authorization"));
+    if (!refusal) return false;
+    if (refusal->status == 401) res.set_header("WWW-Authenticate", "Bearer realm=\"plans\"");
+    send(res, {refusal->status, error_json(refusal->message)});
+    return true;
+  }
+
   void respond(const httplib::Request& req, httplib::Response& res) const {
-    ApiRequest request{req.method, req.path, {}};
+    ApiRequest request;
+    request.method = req.method;
+    request.path = req.path;
     request.params.assign(req.params.begin(), req.params.end());
+    request.body = req.body;
+    request.content_type = req.get_header_value("Content-Type");
+    if (const Endpoint* e = endpoints.match(request.path, request.path_params)) {
+      const bool takes = e->methods.contains(request.method == "HEAD" ? "GET" : request.method);
+      if (takes && refused(req, res)) return;
+      send(res, Endpoints::dispatch(*e, request));
+      return;
+    }
+    if (request.body.size() > kMaxJsonBody) {
+      send(res, {413, error_json("request body too large")});
+      return;
+    }
     send(res, route(request, publisher, track, records));
   }
 };
@@ -178,10 +211,23 @@ ApiServer::ApiServer(const ApiConfig& config, const bus::SnapshotPublisher& publ
       impl.responses[static_cast<std::size_t>(res.status)].fetch_add(1, std::memory_order_relaxed);
     }
   });
-  // Every GET (and HEAD) goes to route(), which answers 404 for paths it does not serve.
-  impl.http.Get(".*", [&impl](const httplib::Request& req, httplib::Response& res) {
-    impl.respond(req, res);
+  // Every request is authorized first (api/auth.hpp): writes need the token, and reads too off
+  // loopback; the stream and /metrics included.
+  // Off loopback that is every request, before anything else; on loopback only the writes an
+  // endpoint takes (respond()), so that a write to an unknown path is still a 404 and one to a
+  // read-only path a 405.
+  impl.http.set_pre_routing_handler([&impl](const httplib::Request& req, httplib::Response& res) {
+    if (!impl.auth.reads_need_token || !impl.refused(req, res)) return httplib::Server::HandlerResponse::Unhandled;
+    return httplib::Server::HandlerResponse::Handled;
   });
+  // Every request goes to the added endpoints, then route(), which answers 404 for paths it does
+  // not serve and 405 for methods a path does not take.
+  const auto respond = [&impl](const httplib::Request& req, httplib::Response& res) { impl.respond(req, res); };
+  impl.http.Get(".*", respond);
+  impl.http.Post(".*", respond);
+  impl.http.Put(".*", respond);
+  impl.http.Delete(".*", respond);
+  impl.http.Patch(".*", respond);
   // Called for every answer >= 400, ours included (those already have a body). cpp-httplib's own
   // ones arrive empty: a 404 means a method without a handler (POST, PUT, …), which route() turns
   // into 405 on a known path; anything else gets its reason as JSON.
@@ -218,8 +264,8 @@ ApiServer::ApiServer(const ApiConfig& config, const bus::SnapshotPublisher& publ
     const int yes = 1;
     ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
   });
-  // The API takes no request bodies; refuse big ones early instead of reading them.
-  impl.http.set_payload_max_length(64 * 1024);
+  // The largest body an endpoint takes (a GPX import); each endpoint's own limit is checked after.
+  impl.http.set_payload_max_length(kMaxUploadBody);
 }
 
 ApiServer::~ApiServer() { stop(); }
@@ -266,6 +312,11 @@ StreamHub& ApiServer::stream() { return impl_->hub; }
 void ApiServer::set_metrics_source(DaemonMetricsSource source) {
   if (started_) throw std::logic_error("ApiServer::set_metrics_source after start");
   impl_->metrics_source = std::move(source);
+}
+
+void ApiServer::add(Endpoint endpoint) {
+  if (started_) throw std::logic_error("ApiServer::add after start");
+  impl_->endpoints.add(std::move(endpoint));
 }
 
 void ApiServer::stop() {

@@ -7,6 +7,8 @@
 #include <string>
 #include <thread>
 
+#include "api/auth.hpp"
+#include "api/endpoints.hpp"
 #include "api/records.hpp"
 #include "api/limits.hpp"
 #include "api/metrics.hpp"
@@ -21,6 +23,7 @@ struct ApiConfig {
   int port = 8947;                 // TCP port 1..65535; 0 picks a free (ephemeral) port
   ConnectionLimits connections{};  // api/limits.hpp
   int max_stream_clients = 16;      // GET /api/v1/stream subscribers at once; past it 503
+  AuthConfig auth{};                // api/auth.hpp: the token writes (and off loopback, reads) need
 };
 
 // The live stream's `fix` and `event` frames, from whichever thread has them (the filter thread):
@@ -55,6 +58,9 @@ class ApiServer {
   // Before start(): what /metrics adds beyond the snapshot (storage, bus queue, filter steps);
   // called on a worker thread at each scrape, so it must be thread-safe and quick.
   void set_metrics_source(DaemonMetricsSource source);
+  // Before start(): an endpoint beyond route()'s (api/endpoints.hpp), matched first. Throws
+  // std::logic_error after start or for a pattern added twice.
+  void add(Endpoint endpoint);
 
  private:
   struct Impl;

@@ -85,6 +85,9 @@ struct ApiConfig {
   bool enabled = true;
   ListenAddress listen;  // TOML: listen = "HOST:PORT" or "[IPv6]:PORT"
   int max_stream_clients = 16;  // GET /api/v1/stream clients at once (1..1024); past it 503
+  // The API token writes need (its first line); "" = none, writes are refused. A listen address
+  // that is not loopback needs it for reads too, and plansd refuses to start there without it.
+  std::filesystem::path token_file = "/etc/plans/api-token";
   bool operator==(const ApiConfig&) const = default;
 };
 

@@ -223,6 +223,9 @@ void walk(Visitor& v, DaemonConfig& c) {
     v.text("listen", listen, "\"HOST:PORT\" or \"[IPv6]:PORT\"", check_listen_address);
     if (listen != before) c.api.listen = parse_listen_address(listen);  // checked by the reader
     v.whole("max_stream_clients", c.api.max_stream_clients, ints(1, 1024));
+    std::string token_file = c.api.token_file.string();
+    v.text("token_file", token_file, "a file path, or \"\" for no token (writes refused)", nullptr);
+    c.api.token_file = token_file;
   });
   v.table("storage", [&] {
     StorageConfig& s = c.storage;

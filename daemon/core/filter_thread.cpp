@@ -44,6 +44,23 @@ void FilterThread::set_external(bus::External e) {
   external_ = std::move(e);
 }
 
+bool FilterThread::enqueue(std::function<void(FilterCore&)> call) {
+  std::lock_guard lock(calls_mutex_);
+  if (calls_closed_) return false;
+  calls_.push_back(std::move(call));
+  return true;
+}
+
+void FilterThread::run_calls(bool last) {
+  std::deque<std::function<void(FilterCore&)>> now;
+  {
+    std::lock_guard lock(calls_mutex_);
+    now.swap(calls_);
+    if (last) calls_closed_ = true;
+  }
+  for (auto& c : now) c(core_);
+}
+
 void FilterThread::run(std::stop_token stop) {
   std::vector<bus::Measurement> in, due;
   auto deliver = [&] {
@@ -79,10 +96,12 @@ void FilterThread::run(std::stop_token stop) {
     const bus::BusTime horizon = bus_now() - window_;
     reorder_.release_until(horizon, due);
     deliver();
+    run_calls(false);
     core_.advance(horizon);
   }
   reorder_.flush(due);
   deliver();
+  run_calls(true);
   core_.emit_state();
   final_ = core_.snapshot();
   publisher_.publish(final_);

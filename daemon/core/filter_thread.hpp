@@ -6,7 +6,12 @@
 
 #include <atomic>
 #include <chrono>
+#include <deque>
+#include <functional>
+#include <future>
 #include <memory>
+#include <stdexcept>
+#include <type_traits>
 #include <mutex>
 #include <thread>
 #include <tuple>
@@ -42,6 +47,22 @@ class FilterThread {
   // Closes the queue, fuses what is left, publishes the final snapshot and joins.
   void stop();
   std::shared_ptr<const bus::Snapshot> final_snapshot() const { return final_; }
+  // Any thread: runs f(core) on the filter thread, between two rounds of fusion (within ~50 ms),
+  // and gives its result (or its exception) through the future. This is how operator commands
+  // (a manual fix, a mode, a calibration drive) reach the filter without a lock on it. Once the
+  // thread has stopped, the future holds std::runtime_error "the filter has stopped".
+  template <class F>
+  auto call(F f) -> std::future<std::invoke_result_t<F, FilterCore&>> {
+    using R = std::invoke_result_t<F, FilterCore&>;
+    auto task = std::make_shared<std::packaged_task<R(FilterCore&)>>(std::move(f));
+    auto future = task->get_future();
+    if (!enqueue([task](FilterCore& core) { (*task)(core); })) {
+      std::promise<R> refused;
+      refused.set_exception(std::make_exception_ptr(std::runtime_error("the filter has stopped")));
+      return refused.get_future();
+    }
+    return future;
+  }
   // Any thread: the time the filter spent fusing measurements (FilterCore::take), for /metrics.
   struct StepStats {
     std::uint64_t steps = 0;     // measurements fused
@@ -52,6 +73,14 @@ class FilterThread {
 
  private:
   void run(std::stop_token stop);
+  // Queues a call; false once the thread has stopped taking them. Every call queued is run, the
+  // last ones as the thread ends.
+  bool enqueue(std::function<void(FilterCore&)> call);
+  void run_calls(bool last);
+
+  std::mutex calls_mutex_;
+  std::deque<std::function<void(FilterCore&)>> calls_;
+  bool calls_closed_ = false;
 
   bus::MeasurementQueue queue_;
   std::chrono::microseconds window_;

@@ -18,6 +18,7 @@
 #include "daemon/core/ingest.hpp"
 #include "daemon/core/recorder.hpp"
 #include "daemon/core/systemd.hpp"
+#include "daemon/plansd/operator.hpp"
 #include "daemon/plansd/persistence.hpp"
 #include "daemon/plansd/setup.hpp"
 
@@ -107,6 +108,7 @@ int run_live(const config::DaemonConfig& c, daemon::Logger& log, const Reload& r
   ::signal(SIGXFSZ, SIG_IGN);
 
   daemon::Notifier notifier;
+  const api::AuthConfig auth = c.api.enabled ? api_auth(c.api, log) : api::AuthConfig{};
   const auto data = load_data(c);
   log.info("magnetic model " + data->model.name() + ", elevation map with " +
            std::to_string(data->map.tiles().size()) + " tiles");
@@ -206,10 +208,13 @@ int run_live(const config::DaemonConfig& c, daemon::Logger& log, const Reload& r
   }
 
   std::unique_ptr<api::ApiServer> server;
+  OperatorContext operator_context{c, filter, storage, publisher, stream, log};
   if (c.api.enabled) {
     api::ApiConfig ac{c.api.listen.host, c.api.listen.port};
     ac.max_stream_clients = c.api.max_stream_clients;
+    ac.auth = auth;
     server = std::make_unique<api::ApiServer>(ac, publisher, &storage, &storage.records(), &stream);
+    add_operator_endpoints(*server, operator_context);
     server->set_metrics_source([&storage, &filter] {
       api::DaemonMetrics m;
       const auto w = storage.writer_status();

@@ -36,4 +36,26 @@ std::unique_ptr<Data> load_data(const config::DaemonConfig& c) {
                                      geodata::load_default_elevation_map()});
 }
 
+api::AuthConfig api_auth(const config::ApiConfig& api, daemon::Logger& log) {
+  api::AuthConfig auth;
+  auth.reads_need_token = !api::is_loopback_host(api.listen.host);
+  std::string why;
+  if (api.token_file.empty()) {
+    why = "[api] token_file is \"\"";
+  } else {
+    try {
+      auth.token = api::read_token_file(api.token_file);
+    } catch (const std::exception& e) {
+      why = e.what();
+    }
+  }
+  if (!auth.token && auth.reads_need_token) {
+    throw std::runtime_error("api: refusing to listen on " + config::format_listen_address(api.listen) +
+                             ", which is not a loopback address, without an API token (" + why +
+                             "): create the token file or listen on 127.0.0.1");
+  }
+  if (!auth.token) log.warning("API writes are refused: no token (" + why + ")");
+  return auth;
+}
+
 }  // namespace plans::plansd

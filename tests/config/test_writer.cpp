@@ -164,7 +164,8 @@ TEST(ConfigKeys, EachKeyChangesTheConfiguration) {
                                                             {"listen", "\"[::]:1\""},
                                                             {"database", "\"/x.db\""},
                                                             {"level", "\"err\""},
-                                                            {"dir", "\"/rec\""}};
+                                                            {"dir", "\"/rec\""},
+                                                            {"token_file", "\"/t\""}};
       ASSERT_EQ(other.count(key), 1U) << key;
       value = other.at(key);
     } else {

@@ -3,6 +3,7 @@
 #include <httplib.h>
 
 #include <charconv>
+#include <fstream>
 #include <stdexcept>
 
 #include "tools/cli/args.hpp"
@@ -87,46 +88,94 @@ ApiUrl parse_api_url(const std::string& text) {
   return url;
 }
 
-nlohmann::ordered_json ApiClient::get(const std::string& path, const Params& params) const {
+ApiClient::Answer ApiClient::exchange(const std::string& method, const std::string& path, const Params& params,
+                                     const std::string* body, const std::string& content_type) const {
   const bool v6 = url_.host.find(':') != std::string::npos;
   const std::string origin = url_.scheme + "://" + (v6 ? "[" + url_.host + "]" : url_.host) + ":" +
                              std::to_string(url_.port);
   httplib::Client client(origin);
   client.set_connection_timeout(kConnectTimeout_s);
   client.set_read_timeout(kReadTimeout_s);
-  const std::string target = url_.prefix + path;
-  const std::string where = url_.text + " (GET " + target + ")";
-
-  httplib::Params query;
-  for (const auto& [k, v] : params) query.emplace(k, v);
-  const auto res = client.Get(target, query, httplib::Headers{{"Accept", "application/json"}});
+  std::string target = url_.prefix + path;
+  if (!params.empty()) {
+    httplib::Params query;
+    for (const auto& [k, v] : params) query.emplace(k, v);
+    target = httplib::append_query_params(target, query);
+  }
+  httplib::Headers headers{{"Accept", "application/json"}};
+  if (!token_.empty()) headers.emplace("Authorization", "Bearer " + token_);
+  httplib::Result res = method == "GET"      ? client.Get(target, headers)
+                        : method == "DELETE" ? client.Delete(target, headers)
+                        : method == "PUT"    ? client.Put(target, headers, body ? *body : std::string(), content_type)
+                                             : client.Post(target, headers, body ? *body : std::string(), content_type);
   if (!res) {
     throw std::runtime_error("cannot reach the PLANS API at " + url_.text + ": " +
                              describe(res.error()) + " (is plansd running? see --url)");
   }
+  return {res->status, res->body};
+}
+
+nlohmann::ordered_json ApiClient::json_of(const std::string& method, const std::string& path, const Answer& a) const {
+  const std::string where = url_.text + " (" + method + " " + url_.prefix + path + ")";
   nlohmann::ordered_json body;
   bool json_ok = true;
   try {
-    body = nlohmann::ordered_json::parse(res->body);
+    body = nlohmann::ordered_json::parse(a.body);
   } catch (const nlohmann::json::parse_error&) {
     json_ok = false;
   }
-  if (res->status != 200) {
+  if (a.status < 200 || a.status > 299) {
     std::string detail;
     if (json_ok && body.is_object() && body.contains("error") && body["error"].is_string()) {
       detail = body["error"].get<std::string>();
     } else {
-      detail = res->body.substr(0, 200);
+      detail = a.body.substr(0, 200);
       if (detail.empty()) detail = "(no message)";
     }
-    throw std::runtime_error("HTTP " + std::to_string(res->status) + " from " + where + ": " +
-                             detail);
+    if (a.status == 401 || a.status == 403) {
+      detail += token_.empty() ? " (no token sent: see --token-file)" : " (token from " + token_from_ + ")";
+    }
+    throw std::runtime_error("HTTP " + std::to_string(a.status) + " from " + where + ": " + detail);
   }
   if (!json_ok || !body.is_object()) {
-    throw std::runtime_error("the answer from " + where + " is not a JSON object: " +
-                             res->body.substr(0, 200));
+    throw std::runtime_error("the answer from " + where + " is not a JSON object: " + a.body.substr(0, 200));
   }
   return body;
+}
+
+nlohmann::ordered_json ApiClient::get(const std::string& path, const Params& params) const {
+  return json_of("GET", path, exchange("GET", path, params, nullptr, {}));
+}
+
+std::string ApiClient::get_text(const std::string& path, const Params& params) const {
+  const Answer a = exchange("GET", path, params, nullptr, {});
+  if (a.status != 200) json_of("GET", path, a);  // throws with the server's message
+  return a.body;
+}
+
+nlohmann::ordered_json ApiClient::send(const std::string& method, const std::string& path,
+                                       const nlohmann::ordered_json* body) const {
+  const std::string text = body ? body->dump() : std::string();
+  return json_of(method, path, exchange(method, path, {}, body ? &text : nullptr, "application/json"));
+}
+
+nlohmann::ordered_json ApiClient::send_raw(const std::string& method, const std::string& path, const std::string& body,
+                                           const std::string& content_type) const {
+  return json_of(method, path, exchange(method, path, {}, &body, content_type));
+}
+
+std::string read_token(const std::string& file) {
+  std::ifstream in(file);
+  if (!in) {
+    throw std::runtime_error("cannot read the API token file " + file +
+                             " (writes need it; give another with --token-file FILE, or run as a member of group plans)");
+  }
+  std::string line;
+  std::getline(in, line);
+  while (!line.empty() && (line.back() == '\r' || line.back() == ' ' || line.back() == '\t')) line.pop_back();
+  while (!line.empty() && (line.front() == ' ' || line.front() == '\t')) line.erase(0, 1);
+  if (line.empty()) throw std::runtime_error("the API token file " + file + " has an empty first line");
+  return line;
 }
 
 }  // namespace plans::plansctl

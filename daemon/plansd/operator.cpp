@@ -1,0 +1,10 @@
+#include "daemon/plansd/operator.hpp"
+
+namespace plans::plansd {
+
+void add_operator_endpoints(api::ApiServer& server, OperatorContext& context) {
+  (void)server;
+  (void)context;
+}
+
+}  // namespace plans::plansd
