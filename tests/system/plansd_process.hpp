@@ -179,6 +179,46 @@ std::optional<nlohmann::json> wait_json(int port, const std::string& path, Pred 
   return std::nullopt;
 }
 
+// One answer of the API, whatever its status: the status (0: no answer), its body and content type.
+struct Reply {
+  int status = 0;
+  std::string body;
+  std::string content_type;
+  nlohmann::json json() const { return nlohmann::json::parse(body); }
+};
+
+// Any request to the API, with a bearer token when `token` is not empty. `body` goes as
+// application/json unless `content_type` says otherwise (none for GET and DELETE). Every system
+// test that writes goes through here, so that what is sent and answered has one place.
+inline Reply request(int port, const std::string& method, const std::string& path, const std::string& token = "",
+                     const std::string& body = "", const std::string& content_type = "application/json") {
+  httplib::Client c("127.0.0.1", port);
+  c.set_connection_timeout(2, 0);
+  c.set_read_timeout(10, 0);
+  httplib::Headers h;
+  if (!token.empty()) h.emplace("Authorization", "Bearer " + token);
+  httplib::Result r = method == "GET"      ? c.Get(path, h)
+                      : method == "DELETE" ? c.Delete(path, h)
+                      : method == "PUT"    ? c.Put(path, h, body, content_type)
+                                           : c.Post(path, h, body, content_type);
+  if (!r) return {};
+  return {r->status, r->body, r->get_header_value("Content-Type")};
+}
+inline Reply post_json(int port, const std::string& path, const nlohmann::json& body, const std::string& token) {
+  return request(port, "POST", path, token, body.dump());
+}
+inline Reply put_json(int port, const std::string& path, const nlohmann::json& body, const std::string& token) {
+  return request(port, "PUT", path, token, body.dump());
+}
+
+// An API token file in `dir` (the first line is the token, as the package writes it); returns the
+// token. Give plansd `[api] token_file = "<dir>/api-token"` and plansctl `--token-file` the same.
+inline std::string write_token(const std::filesystem::path& dir) {
+  const std::string token = "0123456789abcdef0123456789abcdef" + std::to_string(::getpid());
+  std::ofstream(dir / "api-token") << token << "\n";
+  return token;
+}
+
 inline std::string read_text(const std::filesystem::path& p) {
   std::ifstream in(p);
   std::ostringstream s;
