@@ -97,6 +97,7 @@ std::string_view name(EventKind kind) {
     case EventKind::storage_fault: return "storage_fault";
     case EventKind::storage_recovery: return "storage_recovery";
     case EventKind::retention: return "retention";
+    case EventKind::waypoint_arrival: return "waypoint_arrival";
   }
   return "?";
 }
@@ -105,7 +106,7 @@ std::optional<EventKind> parse_event_kind(std::string_view text) {
   return parse(std::array{EventKind::mode_change, EventKind::dg_reset, EventKind::sensor_fault,
                           EventKind::sensor_recovery, EventKind::calibration, EventKind::restart,
                           EventKind::resume, EventKind::cold_start, EventKind::storage_fault,
-                          EventKind::storage_recovery, EventKind::retention},
+                          EventKind::storage_recovery, EventKind::retention, EventKind::waypoint_arrival},
                text);
 }
 

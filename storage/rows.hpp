@@ -110,6 +110,7 @@ enum class EventKind {
   storage_fault,     // storage could not write, or found its file removed (detail: what)
   storage_recovery,  // … and writes again
   retention,         // retention deleted rows (detail: which table, how many, which time range, why)
+  waypoint_arrival,  // the route's active leg reached its waypoint (detail: which, how, the next leg)
 };
 std::string_view name(EventKind kind);
 std::optional<EventKind> parse_event_kind(std::string_view text);

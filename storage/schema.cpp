@@ -108,10 +108,30 @@ CREATE TABLE smoothed_track (     -- plansctl smooth's output, the columns of tr
 CREATE INDEX smoothed_track_time ON smoothed_track (time_us);
 )sql";
 
-constexpr std::array<Migration, 3> kMigrations{{
+// Version 4: the operator's waypoints and the route through them (storage/waypoints.hpp).
+constexpr std::string_view kVersion4 = R"sql(
+CREATE TABLE waypoints (          -- stored waypoints, by API or GPX import
+  id INTEGER PRIMARY KEY AUTOINCREMENT,  -- never reused: a client's old id cannot name a new waypoint
+  name TEXT NOT NULL,
+  lat_deg REAL NOT NULL,          -- WGS84
+  lon_deg REAL NOT NULL           -- [-180, 180)
+);
+CREATE TABLE route_points (       -- the route: its waypoints in order
+  position INTEGER PRIMARY KEY,   -- 0, 1, 2, ...
+  waypoint_id INTEGER NOT NULL REFERENCES waypoints (id) ON DELETE RESTRICT
+);
+CREATE TABLE route (              -- one row: the route's progress
+  id INTEGER PRIMARY KEY CHECK (id = 1),
+  active_leg INTEGER NOT NULL,    -- leg i runs from route_points i to i + 1; = the legs' count at the end
+  arrival_radius_m REAL NOT NULL
+);
+)sql";
+
+constexpr std::array<Migration, 4> kMigrations{{
     {1, "track, snapshots, events and meta", kVersion1},
     {2, "fixes, calibration, calibrations in use at snapshots, time indexes", kVersion2},
     {3, "the smoother's record and the smoothed track", kVersion3},
+    {4, "waypoints and the route", kVersion4},
 }};
 static_assert(kMigrations.size() == kSchemaVersion, "one migration per version");
 

@@ -9,6 +9,8 @@
 //      VACUUM. That setting can only be chosen before the first table exists: a file migrated from
 //      version 1 keeps auto_vacuum = NONE, reuses the pages that retention frees for new rows (the
 //      file stops growing but does not shrink), and retention's incremental_vacuum does nothing.
+//   3  smoother_steps (the filter's record for the smoother) and smoothed_track.
+//   4  waypoints, route_points and route (the operator's route and its progress).
 // A fresh database is built by running every migration from an empty file, so a migrated file and a
 // fresh one have the same tables, columns and indexes.
 #pragma once
@@ -24,7 +26,7 @@
 
 namespace plans::storage {
 
-inline constexpr int kSchemaVersion = 3;
+inline constexpr int kSchemaVersion = 4;
 
 // One forward step: from `to_version - 1` to `to_version`, in one transaction that also sets
 // user_version, so a crash mid-migration leaves the file at the old version.

@@ -36,7 +36,7 @@ TEST(Names, EveryEnumRoundTripsThroughItsText) {
   for (auto s : {FixSource::transit, FixSource::gnss}) EXPECT_EQ(parse_fix_source(name(s)), s);
   for (auto k : {EventKind::mode_change, EventKind::dg_reset, EventKind::sensor_fault, EventKind::sensor_recovery,
                  EventKind::calibration, EventKind::restart, EventKind::resume, EventKind::cold_start,
-                 EventKind::storage_fault, EventKind::storage_recovery, EventKind::retention}) {
+                 EventKind::storage_fault, EventKind::storage_recovery, EventKind::retention, EventKind::waypoint_arrival}) {
     EXPECT_EQ(parse_event_kind(name(k)), k) << name(k);
   }
   for (auto m : {nav::GyroMode::off, nav::GyroMode::settling, nav::GyroMode::gyrocompass, nav::GyroMode::directional}) {
