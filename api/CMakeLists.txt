@@ -9,7 +9,8 @@ add_library(plans_api STATIC
   routes.cpp
   server.cpp
   stream.cpp
-  time.cpp)
+  time.cpp
+  waypoints.cpp)
 target_include_directories(plans_api PUBLIC ${PROJECT_SOURCE_DIR})
 # Debian packages cpp-httplib as a compiled library (libcpp-httplib.so) whose header declares classes
 # whose layout depends on the OpenSSL/zlib/Brotli switches it was built with; its pkg-config file
@@ -19,4 +20,6 @@ pkg_check_modules(CPP_HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)
 find_package(Threads REQUIRED)
 target_link_libraries(plans_api PUBLIC plans_bus plans_filter nlohmann_json::nlohmann_json
                       PkgConfig::CPP_HTTPLIB Threads::Threads)
+# The GPX import parses XML with GDAL's CPL mini-XML (GDAL is the product's reader of data files).
+target_link_libraries(plans_api PRIVATE GDAL::GDAL)
 plans_warnings(plans_api)

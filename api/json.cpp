@@ -50,6 +50,18 @@ Json event_json(const std::optional<bus::UtcTime>& time, std::string_view kind, 
   return j;
 }
 
+void add_grid_forms(Json& j, double lat_deg, double lon_deg) {
+  if (!std::isfinite(lat_deg) || !std::isfinite(lon_deg) || std::abs(lat_deg) > 90.0) return;
+  const gridref::GridPosition g = gridref::to_grid(lat_deg, lon_deg);
+  Json grid;
+  if (!g.ups) grid["zone"] = g.zone;
+  grid["hemisphere"] = g.northern ? "N" : "S";  // not "35N", which would read as an MGRS band
+  grid["easting_m"] = g.easting_m;
+  grid["northing_m"] = g.northing_m;
+  j[g.ups ? "ups" : "utm"] = std::move(grid);
+  j["mgrs"] = g.mgrs;
+}
+
 double heading_deg_0_360(double heading_rad) {
   double d = std::fmod(heading_rad * kRadToDeg, 360.0);
   if (d < 0) d += 360.0;
@@ -77,16 +89,7 @@ Json position_json(const bus::Snapshot& s) {
                 {"height_m", sol.sigma_height_m},
                 {"heading_deg", sol.sigma_heading_rad * kRadToDeg}};
   // A diverged (non-finite) solution still reports its status; it just has no grid reference.
-  if (std::isfinite(lat_deg) && std::isfinite(lon_deg) && std::abs(lat_deg) <= 90.0) {
-    const gridref::GridPosition g = gridref::to_grid(lat_deg, lon_deg);
-    Json grid;
-    if (!g.ups) grid["zone"] = g.zone;
-    grid["hemisphere"] = g.northern ? "N" : "S";  // not "35N", which would read as an MGRS band
-    grid["easting_m"] = g.easting_m;
-    grid["northing_m"] = g.northing_m;
-    j[g.ups ? "ups" : "utm"] = std::move(grid);
-    j["mgrs"] = g.mgrs;
-  }
+  add_grid_forms(j, lat_deg, lon_deg);
   j["gyro_mode"] = name(s.gyro_mode);
   j["status"] = bus::name(s.health);
   j["last_fix_age_s"] = number_or_null(s.last_fix_age_s);

@@ -73,6 +73,11 @@ Json events_json(const EventPage& page);
 
 Json error_json(std::string_view message);
 
+// The grid forms of a position into j, as /position has them: "utm" {zone, hemisphere "N"|"S",
+// easting_m, northing_m} between 80°S and 84°N, else "ups" {hemisphere, easting_m, northing_m}, and
+// "mgrs" (1 m). Nothing for a position that is not finite.
+void add_grid_forms(Json& j, double lat_deg, double lon_deg);
+
 // Heading in degrees in [0, 360) from any angle in radians, also where 359.9999… would round to 360.
 double heading_deg_0_360(double heading_rad);
 
