@@ -201,6 +201,10 @@ void Persistence::event(const daemon::CoreEvent& e) {
   record(e.time, kind, e.detail);
 }
 
+void Persistence::note(storage::EventKind kind, std::string detail, std::optional<bus::UtcTime> when) {
+  record(when, kind, std::move(detail));
+}
+
 void Persistence::restart(const std::string& detail) { record(std::nullopt, storage::EventKind::restart, detail); }
 
 Persistence::~Persistence() = default;

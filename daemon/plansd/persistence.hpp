@@ -43,6 +43,9 @@ class Persistence : public api::TrackSource {
   void step(const nav::SmootherStep& s, std::optional<bus::UtcTime> utc, bus::Health health);
   // The daemon starting or stopping (a restart event), with why.
   void restart(const std::string& detail);
+  // An event of the daemon's own (not the filter's), e.g. a waypoint reached; `when` is the
+  // solution's UTC (none: the system clock, as for the filter's events before UTC).
+  void note(storage::EventKind kind, std::string detail, std::optional<bus::UtcTime> when);
   // The calibrations the filter was given at start (the latest of each kind in the database).
   const std::vector<storage::CalibrationRow>& calibrations() const { return in_use_; }
   // For the filter's health: the writer's state as (health, problems, "ok" or the fault). A new file

@@ -31,6 +31,12 @@ int run_calibration(std::span<const std::string> args, const cli::Io& io);
 // be read or written or holds nothing to smooth.
 int run_smooth(std::span<const std::string> args, const cli::Io& io);
 
+// waypoint add|list|rm, route set, steer (--url, --token-file for writes): exit 1 when plansd
+// cannot be reached or refuses.
+int run_waypoint(std::span<const std::string> args, const cli::Io& io);
+int run_route(std::span<const std::string> args, const cli::Io& io);
+int run_steer(std::span<const std::string> args, std::ostream& out);
+
 extern const char* const geomag_help;
 extern const char* const convert_help;
 extern const char* const nmea_help;
@@ -41,5 +47,8 @@ extern const char* const fixes_help;
 extern const char* const events_help;
 extern const char* const calibration_help;
 extern const char* const smooth_help;
+extern const char* const waypoint_help;
+extern const char* const route_help;
+extern const char* const steer_help;
 
 }  // namespace plans::plansctl

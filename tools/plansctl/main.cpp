@@ -12,6 +12,9 @@ Client of a running plansd (--url URL, default http://127.0.0.1:8947):
   track     the stored 1 Hz track      } --since TIME --until TIME --limit N; or offline from a
   fixes     the stored fixes           } database file with --db FILE; as a table, --csv or
   events    the stored events          } --json
+  waypoint  add, list or rm the stored waypoints (writes need --token-file)
+  route     set the route through waypoints
+  steer     the heading to steer on the route's active leg
 
 Offline tools (no daemon needed):
   geomag    magnetic field (declination, inclination, H, X, Y, Z, F and rates) from WMM2025 or IGRF-14
@@ -52,6 +55,9 @@ int main(int argc, char** argv) {
           {"events", ctl::run_events, ctl::events_help},
           {"calibration", ctl::run_calibration, ctl::calibration_help},
           {"smooth", ctl::run_smooth, ctl::smooth_help},
+          {"waypoint", ctl::run_waypoint, ctl::waypoint_help},
+          {"route", ctl::run_route, ctl::route_help},
+          {"steer", ctl::run_steer, ctl::steer_help},
       }};
   return plans::cli::run_main(program, argc, argv);
 }
