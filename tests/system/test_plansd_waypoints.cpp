@@ -2,8 +2,6 @@
 // a route, /steer and its advance on arrival (an event, stored and streamed), everything kept over a
 // restart, GPX out (read by ogrinfo and gpsbabel) and back in, bad inputs named, 401/403, and
 // SIGKILL in the middle of waypoint writes.
-#include <pty.h>
-
 #include <cmath>
 #include <cstring>
 #include <regex>
@@ -11,38 +9,12 @@
 #include "bridges/nmea/encoder.hpp"
 #include "filter/gridref.hpp"
 #include "tests/system/plansd_process.hpp"
+#include "tests/system/pty.hpp"
 
 namespace plans::system_test {
 namespace {
 
 using nlohmann::json;
-
-struct Pty {
-  int master = -1, slave = -1;
-  std::string slave_path;
-  Pty() {
-    char name[256];
-    if (::openpty(&master, &slave, name, nullptr, nullptr) != 0) throw std::runtime_error("openpty");
-    slave_path = name;
-    ::fcntl(master, F_SETFL, O_NONBLOCK);
-    ::fcntl(master, F_SETFD, FD_CLOEXEC);
-    ::fcntl(slave, F_SETFD, FD_CLOEXEC);
-  }
-  ~Pty() {
-    ::close(master);
-    ::close(slave);
-  }
-  void write(const std::string& s) const {
-    std::size_t done = 0;
-    while (done < s.size()) {
-      const ssize_t n = ::write(master, s.data() + done, s.size() - done);
-      if (n > 0) done += static_cast<std::size_t>(n);
-      else std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    char buf[4096];
-    while (::read(master, buf, sizeof buf) > 0) {}  // the aiding written back: not needed here
-  }
-};
 
 // One receiver cycle at (lat, lon), moving at speed_mps along track_deg.
 std::string cycle(double tod, double lat, double lon, double speed_mps, double track_deg) {
@@ -83,6 +55,7 @@ struct Daemon {
   void at(double lat, double lon) {
     for (int i = 0; i < 8; ++i, tod += 0.25) {
       pty->write(cycle(tod, lat, lon, 0.0, 90.0));
+      pty->read_available();  // the aiding plansd writes back: not needed here
       std::this_thread::sleep_for(std::chrono::milliseconds(250));
     }
   }
