@@ -30,7 +30,9 @@ double lon_deg_pm180(double lon_rad) {
 
 Json fix_json(const nav::FixReport& f, const std::optional<bus::UtcTime>& time) {
   return Json{{"time", time_or_null(time)},
-              {"source", f.type == nav::Fusion::transit ? "transit" : "gnss"},
+              {"source", f.type == nav::Fusion::transit  ? "transit"
+                         : f.type == nav::Fusion::manual ? "manual"
+                                                         : "gnss"},
               {"lat_deg", f.lat_rad * kRadToDeg},
               {"lon_deg", lon_deg_pm180(f.lon_rad)},
               {"sigma_m", f.sigma_m},

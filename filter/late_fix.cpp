@@ -65,9 +65,13 @@ void LateFixNavigator::apply(Navigator& nav, const Input& in) {
                    nav.on_transit_fix(t, f.lat_rad, f.lon_rad, f.max_elevation_rad, f.direction, f.side,
                                       f.static_sigma_m);
                  },
+                 [&](const Manual& f) { nav.on_manual_fix(t, f.lat_rad, f.lon_rad, f.sigma_m); },
                  [&](const Time&) { nav.on_time(t); },
                  [&](const OdometerValid& v) { nav.set_odometer_valid(v.valid); },
                  [&](const DecimalYear& y) { nav.set_decimal_year(y.year); },
+                 [&](const OperatorMode& m) { nav.set_operator_mode(m.mode); },
+                 [&](const DgReset&) { nav.reset_dg(); },
+                 [&](const Heading& h) { nav.set_heading(h.heading_rad, h.sigma_rad); },
              },
              in.kind);
 }
@@ -135,11 +139,38 @@ void LateFixNavigator::on_gnss_velocity(double t_s, double vn_mps, double ve_mps
 void LateFixNavigator::on_time(double t_s) { take(t_s, Time{}); }
 void LateFixNavigator::set_odometer_valid(bool valid) { take(last_t_s_, OdometerValid{valid}); }
 void LateFixNavigator::set_decimal_year(double year) { take(last_t_s_, DecimalYear{year}); }
+void LateFixNavigator::set_operator_mode(std::optional<GyroMode> mode) { take(last_t_s_, OperatorMode{mode}); }
+void LateFixNavigator::set_heading(double heading_rad, double sigma_rad) {
+  take(last_t_s_, Heading{heading_rad, sigma_rad});
+}
+bool LateFixNavigator::reset_dg() {
+  if (nav_.ekf().mode() != GyroMode::directional) return false;
+  take(last_t_s_, DgReset{});
+  return true;
+}
+
+double LateFixNavigator::earliest_fix_s() const {
+  return std::max(last_t_s_ - max_delay_s_, checkpoints_.front().t_s);
+}
+
+bool LateFixNavigator::on_manual_fix(double t_s, double lat_rad, double lon_rad, double sigma_m) {
+  if (t_s <= earliest_fix_s()) return false;
+  // The navigator compares a manual fix with its DR solution now: at once only if nothing later is
+  // logged, else by replay from before it.
+  if (t_s >= last_t_s_) {
+    take(t_s, Manual{lat_rad, lon_rad, sigma_m});
+    record_fix(nav_.last_fix());
+  } else {
+    fuse_at(t_s, Manual{lat_rad, lon_rad, sigma_m}, false);
+  }
+  return true;
+}
 
 void LateFixNavigator::on_transit_fix(double t_s, double lat_rad, double lon_rad, double max_elevation_rad,
                                       transit::Direction direction, transit::Side side,
                                       std::optional<double> static_sigma_m) {
   const Transit fix{lat_rad, lon_rad, max_elevation_rad, direction, side, static_sigma_m};
+  // Within the navigator's own history: fused now.
   const bool recent = t_s >= last_t_s_ - kInnerHistory_s / 2;
   const bool too_old = last_t_s_ - t_s > max_delay_s_ || t_s <= checkpoints_.front().t_s;
   if (too_old) {  // the navigator refuses and counts it; nothing to replay
@@ -148,10 +179,14 @@ void LateFixNavigator::on_transit_fix(double t_s, double lat_rad, double lon_rad
     record_fix(nav_.last_fix());
     return;
   }
+  fuse_at(t_s, fix, recent);
+}
+
+void LateFixNavigator::fuse_at(double t_s, Kind fix, bool now) {
   auto at = std::upper_bound(log_.begin(), log_.end(), t_s,
                              [](double t, const Input& in) { return t < in.t_s; });
-  if (recent) {  // within the navigator's own history: fused now
-    apply(nav_, *log_.insert(at, Input{t_s, fix}));
+  if (now) {
+    apply(nav_, *log_.insert(at, Input{t_s, std::move(fix)}));
     collect(nav_);
     record_fix(nav_.last_fix());
     return;
@@ -164,7 +199,7 @@ void LateFixNavigator::on_transit_fix(double t_s, double lat_rad, double lon_rad
   Navigator nav = cp->nav;
   const double from = cp->t_s;
   checkpoints_.erase(std::next(cp), checkpoints_.end());
-  const auto inserted = log_.insert(at, Input{t_s, fix});
+  const auto inserted = log_.insert(at, Input{t_s, std::move(fix)});
   double last = from;
   for (auto it = std::upper_bound(log_.begin(), log_.end(), from,
                                   [](double t, const Input& in) { return t < in.t_s; });

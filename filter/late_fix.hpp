@@ -57,9 +57,20 @@ class LateFixNavigator {
   void on_transit_fix(double t_s, double lat_rad, double lon_rad, double max_elevation_rad,
                       transit::Direction direction, transit::Side side,
                       std::optional<double> static_sigma_m = std::nullopt);
+  // An operator's manual fix (Navigator::on_manual_fix) at t_s, which may lie in the past down to
+  // earliest_fix_s() (exclusive): then it is fused where it belongs, by replay, like a late Transit
+  // fix. False, and nothing done, for an older one (the caller says why).
+  bool on_manual_fix(double t_s, double lat_rad, double lon_rad, double sigma_m);
+  // The oldest time a fix may have: the replay reaches back to the oldest checkpoint, and no further
+  // than NavigatorConfig::transit_max_age_s.
+  double earliest_fix_s() const;
   void on_time(double t_s);
   void set_odometer_valid(bool valid);
   void set_decimal_year(double year);
+  // Operator commands (Navigator's), logged like inputs so that a replay repeats them.
+  void set_operator_mode(std::optional<GyroMode> mode);
+  bool reset_dg();
+  void set_heading(double heading_rad, double sigma_rad);
 
   const Navigator& navigator() const { return nav_; }
   Solution solution() const { return nav_.solution(); }
@@ -91,11 +102,15 @@ class LateFixNavigator {
     transit::Side side;
     std::optional<double> static_sigma_m;
   };
+  struct Manual { double lat_rad, lon_rad, sigma_m; };
   struct Time {};
   struct OdometerValid { bool valid; };
   struct DecimalYear { double year; };
-  using Kind = std::variant<Gyro, Odometer, Magnetic, Baro, GnssDop, GnssSig, GnssVel, Transit, Time,
-                            OdometerValid, DecimalYear>;
+  struct OperatorMode { std::optional<GyroMode> mode; };
+  struct DgReset {};
+  struct Heading { double heading_rad, sigma_rad; };
+  using Kind = std::variant<Gyro, Odometer, Magnetic, Baro, GnssDop, GnssSig, GnssVel, Transit, Manual, Time,
+                            OdometerValid, DecimalYear, OperatorMode, DgReset, Heading>;
   struct Input {
     double t_s;
     Kind kind;
@@ -109,6 +124,9 @@ class LateFixNavigator {
   void take(double t_s, Kind kind);
   static void apply(Navigator& nav, const Input& in);
   void checkpoint_if_due(double t_s);
+  // Fuses a fix of time t_s: at once when `now` (nothing logged after it), else by replay from the
+  // checkpoint before it, inserted after the last input at or before t_s.
+  void fuse_at(double t_s, Kind fix, bool now);
   void record_fix(const std::optional<FixReport>& report);
   void prune();
   void collect(Navigator& nav);  // the navigator's new intervals into steps_

@@ -37,6 +37,7 @@ std::string_view name(Fusion f) {
     case Fusion::transit: return "transit";
     case Fusion::gnss_position: return "gnss_position";
     case Fusion::gnss_velocity: return "gnss_velocity";
+    case Fusion::manual: return "manual";
   }
   return "?";
 }
@@ -222,8 +223,33 @@ ProcessModel Navigator::process_model() const {
   return p;
 }
 
+void Navigator::set_operator_mode(std::optional<GyroMode> mode) {
+  if (mode) mode = filter_mode(*mode);
+  operator_mode_ = mode;
+  status_.operator_mode = mode;
+  update_mode();
+}
+
+bool Navigator::reset_dg() {
+  if (ekf_.mode() != GyroMode::directional) return false;
+  close_step_if_due();
+  dg_reset();
+  return true;
+}
+
+void Navigator::set_heading(double heading_rad, double sigma_rad) {
+  close_step_if_due();
+  // The heading output is the DR heading + x̂5; x5 starts afresh, so the adjustment takes it all.
+  dr_.correct_heading(std::remainder(heading_rad - dr_.dr_heading_rad(gyro_heading_rad_), 2.0 * geodesy::pi));
+  ekf_.reinitialise(kGyroHeading, sigma_rad * sigma_rad);
+  StateMatrix a = StateMatrix::Identity();
+  a(kGyroHeading, kGyroHeading) = 0.0;  // nothing of the old x5 carries over
+  steps_.transition(a, ekf_);
+  status_.heading_initialised = true;
+}
+
 void Navigator::update_mode() {
-  GyroMode want = filter_mode(unit_mode_);
+  GyroMode want = operator_mode_ ? *operator_mode_ : filter_mode(unit_mode_);
   status_.dg_fallback = false;
   if (std::abs(dr_.position().lat_rad) > config_.dg_fallback_latitude_deg * geodesy::deg &&
       want == GyroMode::gyrocompass) {
@@ -390,6 +416,13 @@ void Navigator::on_gnss_position(double t_s, double lat_rad, double lon_rad,
                                                             sigma.up_m, config_.map_baro_white_sigma_m)});
     }
   }
+}
+
+void Navigator::on_manual_fix(double t_s, double lat_rad, double lon_rad, double sigma_m) {
+  const Offset d = offset_from_dr(lat_rad, lon_rad);
+  const auto m = gnss_position(d.north_m, d.east_m, sigma_m, sigma_m);
+  const Applied applied = apply(Fusion::manual, {m.north, m.east});
+  report_fix(Fusion::manual, t_s, lat_rad, lon_rad, sigma_m, &applied, {});
 }
 
 void Navigator::on_gnss_velocity(double t_s, double vn_mps, double ve_mps) {

@@ -30,8 +30,9 @@
 namespace plans::nav {
 
 // The measurement types, for gating, counting and status.
-enum class Fusion { map_baro, map_gnss_height, magnetic, drift, transit, gnss_position, gnss_velocity };
-inline constexpr int kFusionTypes = 7;
+// manual: an operator's position fix at a known point (POST /api/v1/fix).
+enum class Fusion { map_baro, map_gnss_height, magnetic, drift, transit, gnss_position, gnss_velocity, manual };
+inline constexpr int kFusionTypes = 8;
 std::string_view name(Fusion f);
 
 // The inputs whose silence is watched (timeouts in NavigatorConfig::sensor_timeout_s).
@@ -110,7 +111,7 @@ struct NavigatorConfig {
   double transit_max_age_s = 1800.0;  // how far back a fix's closest approach may lie
 
   // χ² gate per measurement type, in sigmas (≤ 0: no gate).
-  std::array<double, kFusionTypes> gate_sigma{5, 5, 5, 5, 5, 5, 5};
+  std::array<double, kFusionTypes> gate_sigma{5, 5, 5, 5, 5, 5, 5, 5};
 
   // Calibrations (filter/calibration.hpp), applied to the raw inputs. The flux valve's deviation
   // curve corrects every magnetic heading (none: taken as it comes); the gyro misalignment
@@ -127,7 +128,7 @@ struct NavigatorConfig {
 // What the filter made of one position fix (GNSS or Transit-type), for the record of fixes.
 struct FixReport {
   long sequence = 0;                // 1, 2, …: one per fix taken (the latest report's number)
-  Fusion type = Fusion::gnss_position;  // gnss_position or transit
+  Fusion type = Fusion::gnss_position;  // gnss_position, transit or manual
   double t_s = 0;                   // the fix's time (a Transit fix's closest approach)
   double lat_rad = 0, lon_rad = 0;  // as received
   double sigma_m = 0;               // the horizontal 1σ the filter assumed (RMS of north and east), m
@@ -161,6 +162,8 @@ struct NavigatorStatus {
   bool no_map = false;               // the last map read found no elevation data
   std::array<FusionStatus, kFusionTypes> fusion{};
   long dg_resets = 0;
+  // The operator's gyro mode (Navigator::set_operator_mode), in place of the unit's; none: the unit's.
+  std::optional<GyroMode> operator_mode;
 };
 
 // What the navigator believes: position, heading, speed and their 1σ.
@@ -227,9 +230,24 @@ class Navigator {
                       transit::Direction direction, transit::Side side,
                       std::optional<double> static_sigma_m = std::nullopt);
 
+  // A manual position fix: the operator at a known point, lat/lon in rad, horizontal 1σ sigma_m (m,
+  // > 0, the same north and east). Gated and reported like a GNSS fix (Fusion::manual, its own gate).
+  // It is compared with the DR solution now: LateFixNavigator places a fix of the past at its time.
+  void on_manual_fix(double t_s, double lat_rad, double lon_rad, double sigma_m);
+
   void set_decimal_year(double year) { config_.decimal_year = year; }
   // Odometer-invalid mode on (false) or off (true).
   void set_odometer_valid(bool valid);
+  // The operator's gyro mode (gyrocompass or directional) in place of the mode the unit reports;
+  // none: the unit's again. Above dg_fallback_latitude_deg the latitude fallback still wins over an
+  // operator's gyrocompass (status().dg_fallback says so). settling or off are not a filter mode.
+  void set_operator_mode(std::optional<GyroMode> mode);
+  // A DG reset now (report §6.5): x̂5 folded into the heading adjustment. Only in directional mode:
+  // false, and nothing done, in gyrocompass mode (there x5 is the gyrocompass's bounded error).
+  bool reset_dg();
+  // The operator's heading at the start: the heading adjustment set so that the heading now is
+  // heading_rad (true, +cw), x5 restarted with 1σ sigma_rad. With the gyro heading last received.
+  void set_heading(double heading_rad, double sigma_rad);
   // Advance the filter to t_s without an odometer reading (at rest, or odometer-invalid) and refresh
   // the sensors' staleness; the daemon calls it when the odometer falls silent.
   void on_time(double t_s);
@@ -325,6 +343,7 @@ class Navigator {
   };
   std::vector<HeadingSample> settle_window_;
   std::optional<FixReport> last_fix_;
+  std::optional<GyroMode> operator_mode_;
   StepRecorder steps_;
 };
 

@@ -78,10 +78,17 @@ bool SnapshotRow::operator==(const SnapshotRow& o) const {
          a.heading_initialised == b.heading_initialised && calibration == o.calibration;
 }
 
-std::string_view name(FixSource source) { return source == FixSource::transit ? "transit" : "gnss"; }
+std::string_view name(FixSource source) {
+  switch (source) {
+    case FixSource::transit: return "transit";
+    case FixSource::gnss: return "gnss";
+    case FixSource::manual: return "manual";
+  }
+  return "?";
+}
 
 std::optional<FixSource> parse_fix_source(std::string_view text) {
-  return parse(std::array{FixSource::transit, FixSource::gnss}, text);
+  return parse(std::array{FixSource::transit, FixSource::gnss, FixSource::manual}, text);
 }
 
 std::string_view name(EventKind kind) {
@@ -97,6 +104,8 @@ std::string_view name(EventKind kind) {
     case EventKind::storage_fault: return "storage_fault";
     case EventKind::storage_recovery: return "storage_recovery";
     case EventKind::retention: return "retention";
+    case EventKind::odometer_invalid: return "odometer_invalid";
+    case EventKind::start_position: return "start_position";
   }
   return "?";
 }
@@ -105,7 +114,8 @@ std::optional<EventKind> parse_event_kind(std::string_view text) {
   return parse(std::array{EventKind::mode_change, EventKind::dg_reset, EventKind::sensor_fault,
                           EventKind::sensor_recovery, EventKind::calibration, EventKind::restart,
                           EventKind::resume, EventKind::cold_start, EventKind::storage_fault,
-                          EventKind::storage_recovery, EventKind::retention},
+                          EventKind::storage_recovery, EventKind::retention, EventKind::odometer_invalid,
+                          EventKind::start_position},
                text);
 }
 

@@ -71,7 +71,7 @@ struct SnapshotRow {
 // Throws std::invalid_argument if two calibrations in use have the same kind or one is malformed.
 void check(const SnapshotRow& row);
 
-enum class FixSource { transit, gnss };
+enum class FixSource { transit, gnss, manual };  // manual: an operator's fix at a known point
 std::string_view name(FixSource source);
 std::optional<FixSource> parse_fix_source(std::string_view text);
 
@@ -110,6 +110,8 @@ enum class EventKind {
   storage_fault,     // storage could not write, or found its file removed (detail: what)
   storage_recovery,  // … and writes again
   retention,         // retention deleted rows (detail: which table, how many, which time range, why)
+  odometer_invalid,  // the operator turned odometer-invalid mode on or off
+  start_position,    // the operator gave the start position
 };
 std::string_view name(EventKind kind);
 std::optional<EventKind> parse_event_kind(std::string_view text);

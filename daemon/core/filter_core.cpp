@@ -63,6 +63,10 @@ std::string_view name(CoreEventKind kind) {
       return "sensor_fault";
     case CoreEventKind::sensor_recovery:
       return "sensor_recovery";
+    case CoreEventKind::odometer_invalid:
+      return "odometer_invalid";
+    case CoreEventKind::start_position:
+      return "start_position";
   }
   return "unknown";
 }
@@ -96,6 +100,7 @@ void FilterCore::start_at(double t_s, const geodesy::Position& p, double sigma_m
   c.initial_position_sigma_m = std::max(c.initial_position_sigma_m, sigma_m);
   nav_.emplace(c, p, t_s, model_, map_, config_.late);
   last_advance_s_ = t_s;
+  started();
 }
 
 std::optional<bus::UtcTime> FilterCore::utc_at(bus::BusTime t) const {
@@ -118,6 +123,7 @@ void FilterCore::start_if_configured(double t_s) {
     state.time_s = t_s - config_.resume->gap_s;
     nav_.emplace(nav::LateFixNavigator::resume(config_.filter, state, t_s, model_, map_, config_.late));
     last_advance_s_ = t_s;
+    started();
   } else if (config_.start) {
     start_at(t_s, *config_.start, 0.0);
   }
@@ -173,13 +179,14 @@ void FilterCore::advance(bus::BusTime t) {
   emit(t);
 }
 
-void FilterCore::started_by_fix(nav::Fusion type, double t_s, double lat_rad, double lon_rad, double sigma_m) {
-  if (!on_fix_) return;
+nav::FixReport FilterCore::started_by_fix(nav::Fusion type, double t_s, double lat_rad, double lon_rad,
+                                          double sigma_m) {
   nav::FixReport r;
   r.type = type, r.t_s = t_s, r.lat_rad = lat_rad, r.lon_rad = lon_rad, r.sigma_m = sigma_m;
   r.innovation_north_m = r.innovation_east_m = std::numeric_limits<double>::quiet_NaN();  // nothing to compare with
   r.accepted = true;
-  on_fix_(r, utc_at(bus::bus_time(t_s)));
+  if (on_fix_) on_fix_(r, utc_at(bus::bus_time(t_s)));
+  return r;
 }
 
 void FilterCore::event(bus::BusTime t, CoreEventKind kind, std::string detail) {
@@ -246,7 +253,11 @@ void FilterCore::dispatch(double t_s, const bus::Payload& p) {
             last_advance_s_ = t_s;
           },
           [&](const bus::GyroSample& g) {
-            if (nav_) nav_->on_gyro(t_s, g.heading_rad, g.mode, g.fault);
+            if (nav_) {
+              nav_->on_gyro(t_s, g.heading_rad, g.mode, g.fault);
+            } else {
+              gyro_ = g, gyro_s_ = t_s;  // for the start
+            }
           },
           [&](const bus::MagneticHeadingSample& h) {
             if (nav_ && !h.fault) nav_->on_magnetic_heading(t_s, h.magnetic_heading_rad);

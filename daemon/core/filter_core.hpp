@@ -8,6 +8,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -60,6 +61,8 @@ enum class CoreEventKind {
   dg_reset,         // a directional-gyro reset folded x̂5 into the heading adjustment
   sensor_fault,     // a sensor flagged a fault, or fell silent after being heard
   sensor_recovery,  // … and is good again
+  odometer_invalid, // the operator turned odometer-invalid mode on or off
+  start_position,   // the operator gave the start position (POST /api/v1/start)
 };
 std::string_view name(CoreEventKind kind);
 struct CoreEvent {
@@ -67,6 +70,44 @@ struct CoreEvent {
   std::optional<bus::UtcTime> time;
   CoreEventKind kind = CoreEventKind::mode_change;
   std::string detail;  // for a person: which sensor, which modes, why
+};
+
+// An operator's command the filter will not carry out, and why (the API answers 409 for a conflict
+// with the filter's state, 400 for a value it cannot take).
+struct CommandRefused : std::runtime_error {
+  enum class Why { conflict, invalid };
+  CommandRefused(Why why_, const std::string& message) : std::runtime_error(message), why(why_) {}
+  Why why;
+};
+
+// An operator's manual position fix at a known point (POST /api/v1/fix).
+struct ManualFix {
+  double lat_rad = 0, lon_rad = 0;  // WGS84
+  double sigma_m = 0;               // horizontal 1σ the operator gives the point, m, > 0
+  std::optional<bus::UtcTime> time; // when the vehicle was there; none: now
+};
+struct ManualFixOutcome {
+  nav::FixReport report;            // as the fix sink got it
+  std::optional<bus::UtcTime> time; // the fix's UTC (none before any UTC)
+  bool started = false;             // the fix started the filter (compared with nothing)
+};
+
+// The operator's start position (POST /api/v1/start).
+struct StartOutcome {
+  bool started = false;         // the filter started now (else it starts at its first time)
+  bool heading_applied = false; // the heading given was applied
+  std::string note;             // why a heading was not applied; empty otherwise
+};
+
+// The filter's modes after an operator's command (POST /api/v1/mode, /dg-reset).
+struct ModeState {
+  bool started = false;                       // the filter runs (else: what it will start with)
+  nav::GyroMode mode = nav::GyroMode::off;    // the filter's gyro mode now
+  std::optional<nav::GyroMode> operator_mode; // the operator's choice; none: the unit's mode
+  bool dg_fallback = false;   // directional because of latitude (wins over an operator's gyrocompass)
+  bool odometer_invalid = false;
+  long dg_resets = 0;
+  std::string note;           // for a person: what the command did, e.g. the fallback winning
 };
 
 class FilterCore {
@@ -105,6 +146,27 @@ class FilterCore {
   // Live only: UTC = bus time + offset until the receiver gives UTC (the system clock's idea).
   void set_utc_fallback(std::chrono::microseconds utc_minus_bus) { utc_fallback_ = utc_minus_bus; }
 
+  // Operator commands, on the filter thread (FilterThread::call). Each says what it did as an event
+  // (detail "operator: ..."), to the event sink; a fix goes to the fix sink. A refused command
+  // throws CommandRefused and changes nothing.
+  //
+  // A manual fix, gated as Fusion::manual. Its time may lie in the past as far as the late-fix
+  // replay reaches (LateFixNavigator::earliest_fix_s); a time more than kFutureTolerance_s ahead of
+  // the filter's is refused. Before the filter has started it starts it there (like a first GNSS fix).
+  ManualFixOutcome manual_fix(const ManualFix& fix);
+  static constexpr double kFutureTolerance_s = 2.0;  // the filter runs up to a round behind the clock
+  // The start position (height above mean sea level) and heading (rad, +cw from true north),
+  // before the first fix: the filter starts there at once (at its first time if it has none yet).
+  // Refused (conflict) once the filter runs.
+  StartOutcome start(const geodesy::Position& p, std::optional<double> heading_rad);
+  // The operator's gyro mode (gyrocompass or directional; none: the unit's again) and the
+  // odometer-invalid mode. Before the filter has started they are kept and applied at its start.
+  ModeState set_gyro_mode(std::optional<nav::GyroMode> mode);
+  ModeState set_odometer_invalid(bool invalid);
+  // A DG reset now. Refused (conflict) in gyrocompass mode and before the filter has started.
+  ModeState dg_reset();
+  ModeState mode_state() const;
+
   std::shared_ptr<const bus::Snapshot> snapshot() const;  // the state now
   bool initialised() const { return nav_.has_value(); }
   const nav::LateFixNavigator* navigator() const { return nav_ ? &*nav_ : nullptr; }
@@ -120,6 +182,10 @@ class FilterCore {
   void count_good(bus::SensorId s, bus::BusTime t);
   void dispatch(double t_s, const bus::Payload& p);
   void start_at(double t_s, const geodesy::Position& p, double sigma_m);
+  // After the navigator is made: the gyro heard before and the operator's modes given before.
+  void started();
+  // After a command: the fixes and events it caused to their sinks, a snapshot published now.
+  void after_command();
   // The configured start position or the stored state, at the first time seen.
   void start_if_configured(double t_s);
   std::optional<bus::UtcTime> utc_at(bus::BusTime t) const;
@@ -129,7 +195,7 @@ class FilterCore {
   void watch(bus::BusTime t);  // fixes and events since the last call, to their sinks
   void event(bus::BusTime t, CoreEventKind kind, std::string detail);
   // The fix that gave the filter its start position, to the fix sink (used whole, compared with nothing).
-  void started_by_fix(nav::Fusion type, double t_s, double lat_rad, double lon_rad, double sigma_m);
+  nav::FixReport started_by_fix(nav::Fusion type, double t_s, double lat_rad, double lon_rad, double sigma_m);
   void flagged(bus::SensorId s, bool fault, bus::BusTime t);
   void drain_steps();  // the navigator's closed intervals to the step sink
 
@@ -160,6 +226,12 @@ class FilterCore {
   std::optional<bus::BusTime> attitude_time_;
   std::optional<bus::BusTime> last_fix_;
   long fixes_seen_ = 0;
+  // The operator's modes, kept until the filter starts; and the last gyro reading before it, which a
+  // start heading is relative to (the DR heading is the gyro's plus the adjustment).
+  std::optional<nav::GyroMode> operator_mode_;
+  bool odometer_invalid_ = false;
+  std::optional<bus::GyroSample> gyro_;
+  std::optional<double> gyro_s_;
   double last_publish_s_ = -1e18, last_track_s_ = -1e18, last_advance_s_ = 0;
 };
 

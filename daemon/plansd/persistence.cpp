@@ -179,7 +179,9 @@ void Persistence::fix(const nav::FixReport& f, std::optional<bus::UtcTime> utc) 
   seen_utc(*utc);
   storage::FixRow r;
   r.time = *utc;
-  r.source = f.type == nav::Fusion::transit ? storage::FixSource::transit : storage::FixSource::gnss;
+  r.source = f.type == nav::Fusion::transit  ? storage::FixSource::transit
+             : f.type == nav::Fusion::manual ? storage::FixSource::manual
+                                             : storage::FixSource::gnss;
   r.lat_deg = f.lat_rad / geodesy::deg, r.lon_deg = f.lon_rad / geodesy::deg;
   r.sigma_m = f.sigma_m;
   r.innovation_north_m = f.innovation_north_m, r.innovation_east_m = f.innovation_east_m;
@@ -196,6 +198,8 @@ void Persistence::event(const daemon::CoreEvent& e) {
     case daemon::CoreEventKind::dg_reset: kind = storage::EventKind::dg_reset; break;
     case daemon::CoreEventKind::sensor_fault: kind = storage::EventKind::sensor_fault; break;
     case daemon::CoreEventKind::sensor_recovery: kind = storage::EventKind::sensor_recovery; break;
+    case daemon::CoreEventKind::odometer_invalid: kind = storage::EventKind::odometer_invalid; break;
+    case daemon::CoreEventKind::start_position: kind = storage::EventKind::start_position; break;
   }
   // Before the receiver gives UTC: the system's clock live, the session's first UTC in a replay.
   record(e.time, kind, e.detail);
