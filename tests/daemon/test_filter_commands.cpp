@@ -269,7 +269,7 @@ TEST(FilterCommands, OdometerInvalidModeStopsTheOdometersMotionAndIsAnEvent) {
   d.run(60);
   EXPECT_NEAR((d.now().position.lat_rad - lat) * kNorthM, 0.0, 1e-6);  // the pulses move nothing
   EXPECT_GT(std::pow(d.now().sigma_north_m, 2), variance + 50.0);     // the position walks, 1 m²/s
-  const auto& problems = d.core.snapshot()->problems;
+  const auto problems = d.core.snapshot()->problems;
   EXPECT_NE(std::find(problems.begin(), problems.end(), "odometer-invalid mode"), problems.end());
   EXPECT_FALSE(d.core.set_odometer_invalid(false).odometer_invalid);
   d.run(10);
