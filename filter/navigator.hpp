@@ -263,6 +263,8 @@ class Navigator {
   // The latest position fix's outcome (none before the first).
   const std::optional<FixReport>& last_fix() const { return last_fix_; }
   const ErrorStateEkf& ekf() const { return ekf_; }
+  // The configuration in force, with the calibrations applied (GET /api/v1/calibration).
+  const NavigatorConfig& config() const { return config_; }
 
   // The smoother's record: the intervals closed since the last call (filter/smoother.hpp).
   std::vector<SmootherStep> take_steps() { return steps_.take_steps(); }

@@ -76,6 +76,14 @@ std::optional<CalibrationRow> Reader::latest_calibration(CalibrationKind kind) c
   return read_calibration(s);
 }
 
+std::vector<StoredCalibration> Reader::calibration_history() const {
+  Database db = connect();
+  Statement s(db, "SELECT id, " + std::string(kCalibrationColumns) + " FROM calibration ORDER BY obtained_us DESC, id DESC");
+  std::vector<StoredCalibration> history;
+  while (s.step()) history.push_back({s.column_int(0), read_calibration(s, 1)});
+  return history;
+}
+
 TrackPage Reader::query_track(std::optional<UtcTime> since, std::optional<UtcTime> until, int limit,
                               bool smoothed) const {
   check_limit(limit);

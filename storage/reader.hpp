@@ -23,6 +23,12 @@ struct TrackPage {
   std::optional<UtcTime> next_since;
 };
 
+// A calibration as stored, with its row id in the calibration table.
+struct StoredCalibration {
+  std::int64_t id = 0;
+  CalibrationRow row;
+};
+
 // Every call opens its own read-only connection, so calls from several threads run side by side and
 // always read the file that is at the path now (the Writer recreates a removed file; a connection
 // kept open would go on reading the old one). Opening costs well under a millisecond; the API's
@@ -35,6 +41,9 @@ class Reader {
 
   std::optional<SnapshotRow> latest_snapshot() const;
   std::optional<CalibrationRow> latest_calibration(CalibrationKind kind) const;
+  // Every calibration, newest obtained first (ties: the later entered first): the order in which
+  // latest_calibration picks, so the first of a kind here is the one plansd loads.
+  std::vector<StoredCalibration> calibration_history() const;
   // Rows with since <= time <= until (an absent bound is open), oldest first, at most `limit`
   // (≥ 1, else std::invalid_argument).
   // smoothed: plansctl smooth's track (smoothed_track) instead of the filter's.

@@ -171,6 +171,7 @@ class FilterCore {
   bool initialised() const { return nav_.has_value(); }
   const nav::LateFixNavigator* navigator() const { return nav_ ? &*nav_ : nullptr; }
   std::optional<bus::BusTime> now() const { return now_; }
+  const CoreConfig& config() const { return config_; }
 
  private:
   struct Health {

@@ -1,10 +1,11 @@
 #include "daemon/plansd/operator.hpp"
 
+#include "daemon/plansd/commands.hpp"
+
 namespace plans::plansd {
 
 void add_operator_endpoints(api::ApiServer& server, OperatorContext& context) {
-  (void)server;
-  (void)context;
+  add_command_endpoints(server, context);
 }
 
 }  // namespace plans::plansd

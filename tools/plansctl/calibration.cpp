@@ -242,13 +242,8 @@ AddResult add_calibration(const std::filesystem::path& database, const Calibrati
 
 CalibrationListing list_calibrations(const std::filesystem::path& database) {
   // The Reader checks the file (present, a PLANS database at this schema version) and says why not.
-  const storage::Reader reader(database, kCalibrationBusyTimeout);
-  storage::Database db = storage::Database::open(database, storage::OpenMode::read_only, kCalibrationBusyTimeout);
-  // The order of Reader::latest_calibration: the first of a kind here is the one plansd loads.
-  storage::Statement s(db, "SELECT id, " + std::string(storage::kCalibrationColumns) +
-                               " FROM calibration ORDER BY obtained_us DESC, id DESC");
   CalibrationListing listing;
-  while (s.step()) listing.history.push_back({s.column_int(0), storage::read_calibration(s, 1)});
+  listing.history = storage::Reader(database, kCalibrationBusyTimeout).calibration_history();
   for (const auto kind : kKinds) {
     std::optional<StoredCalibration> first;
     for (const auto& c : listing.history) {

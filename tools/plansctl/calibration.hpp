@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include "filter/calibration.hpp"
+#include "storage/reader.hpp"
 #include "storage/rows.hpp"
 #include "tools/cli/args.hpp"
 
@@ -73,10 +74,7 @@ struct AddResult {
 AddResult add_calibration(const std::filesystem::path& database, const storage::CalibrationRow& row,
                           storage::UtcTime now);
 
-struct StoredCalibration {
-  std::int64_t id = 0;  // the row's id in the calibration table
-  storage::CalibrationRow row;
-};
+using storage::StoredCalibration;
 
 struct CalibrationListing {
   // Every calibration, newest obtained first (ties: the later entered first) — the order in which
