@@ -31,6 +31,15 @@ int run_calibration(std::span<const std::string> args, const cli::Io& io);
 // be read or written or holds nothing to smooth.
 int run_smooth(std::span<const std::string> args, const cli::Io& io);
 
+// fix, start, mode (--url, --token-file): the operator's commands; exit 1 when plansd cannot be
+// reached or refuses (fix: also when the fix is rejected).
+int run_fix(std::span<const std::string> args, std::ostream& out);
+int run_start(std::span<const std::string> args, std::ostream& out);
+int run_mode(std::span<const std::string> args, std::ostream& out);
+extern const char* const fix_help;
+extern const char* const start_help;
+extern const char* const mode_help;
+
 extern const char* const geomag_help;
 extern const char* const convert_help;
 extern const char* const nmea_help;

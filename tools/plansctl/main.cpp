@@ -24,6 +24,11 @@ Database (--db FILE, default /var/lib/plans/plans.db):
   smooth       the fixed-interval smoother over the stored drive: the smoothed track into the
                database (served by /api/v1/track?smoothed=true) and --csv OUT
 
+Operator commands (--url URL, --token-file FILE, default /etc/plans/api-token):
+  fix          a manual position fix at a known point (--lat/--lon or --mgrs, --sigma, --time)
+  start        the start position (and heading) before the first fix
+  mode         the gyro mode, odometer-invalid mode, or a DG reset (mode dg-reset)
+
 Run 'plansctl COMMAND --help' for the options of a command. Add --json for machine-readable output.
 Shipped data (magnetic models, elevation, geoid) is found in $PLANS_DATA_DIR, beside the program
 (share/plans) or in /usr/share/plans.
@@ -52,6 +57,9 @@ int main(int argc, char** argv) {
           {"events", ctl::run_events, ctl::events_help},
           {"calibration", ctl::run_calibration, ctl::calibration_help},
           {"smooth", ctl::run_smooth, ctl::smooth_help},
+          {"fix", ctl::run_fix, ctl::fix_help},
+          {"start", ctl::run_start, ctl::start_help},
+          {"mode", ctl::run_mode, ctl::mode_help},
       }};
   return plans::cli::run_main(program, argc, argv);
 }
