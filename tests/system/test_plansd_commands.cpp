@@ -100,7 +100,7 @@ TEST(PlansdCommands, StartFixModesAndCalibrationOverTheApiAndPlansctl) {
   ASSERT_TRUE(wait_json(port, "/api/v1/fixes", [](const nlohmann::json& j) { return j["count"].get<int>() >= 1; }))
       << d.log();
 
-  // Manual fixes: one at the estimate is accepted, one 20 km off rejected by the gate; both stored.
+  // Manual fixes: one at the estimate is accepted, one 20 km off north and east rejected by the gate; both stored.
   r = post_json(port, "/api/v1/fix", {{"lat_deg", 74.7}, {"lon_deg", -95.0}, {"sigma_m", 15.0}}, token);
   ASSERT_EQ(r.status, 200) << r.body;
   auto j = r.json();
@@ -108,7 +108,7 @@ TEST(PlansdCommands, StartFixModesAndCalibrationOverTheApiAndPlansctl) {
   EXPECT_LT(j["test_ratio"].get<double>(), 1.0);
   EXPECT_TRUE(j["innovation_north_m"].is_number());
   EXPECT_TRUE(j["time"].is_string());
-  const auto far = run({PLANSCTL, "fix", "--url", url, "--token-file", token_file, "--lat", "74.9", "--lon", "-95",
+  const auto far = run({PLANSCTL, "fix", "--url", url, "--token-file", token_file, "--lat", "74.9", "--lon", "-94.5",
                         "--sigma", "10"});
   EXPECT_EQ(far.status, 1) << far.output;
   EXPECT_TRUE(has(far.output, "rejected: test ratio")) << far.output;
