@@ -175,7 +175,8 @@ TEST(HealthJson, SensorsInContractNamesAndAdditions) {
   EXPECT_EQ(j["bus"]["overflow"], 1);
   EXPECT_EQ(j["bus"]["reordered"], 2);
   EXPECT_EQ(j["bus"]["late"], 3);
-  EXPECT_EQ(j["fusion"].size(), 7u);
+  EXPECT_EQ(j["fusion"].size(), 8u);  // with the operator's manual fixes
+  EXPECT_TRUE(j["fusion"].contains("manual"));
   EXPECT_EQ(j["fusion"]["map_baro"]["accepted"], 100);
   EXPECT_EQ(j["fusion"]["gnss_velocity"]["accepted"], 106);
   EXPECT_EQ(j["fusion"]["gnss_velocity"]["rejected"], 6);
