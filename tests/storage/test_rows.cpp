@@ -33,10 +33,11 @@ TEST(Names, EveryEnumRoundTripsThroughItsText) {
   for (auto k : {CalibrationKind::magnetic, CalibrationKind::odometer_scale, CalibrationKind::gyro_misalignment}) {
     EXPECT_EQ(parse_calibration_kind(name(k)), k);
   }
-  for (auto s : {FixSource::transit, FixSource::gnss}) EXPECT_EQ(parse_fix_source(name(s)), s);
+  for (auto s : {FixSource::transit, FixSource::gnss, FixSource::manual}) EXPECT_EQ(parse_fix_source(name(s)), s);
   for (auto k : {EventKind::mode_change, EventKind::dg_reset, EventKind::sensor_fault, EventKind::sensor_recovery,
                  EventKind::calibration, EventKind::restart, EventKind::resume, EventKind::cold_start,
-                 EventKind::storage_fault, EventKind::storage_recovery, EventKind::retention, EventKind::waypoint_arrival}) {
+                 EventKind::storage_fault, EventKind::storage_recovery, EventKind::retention, EventKind::waypoint_arrival,
+                 EventKind::odometer_invalid, EventKind::start_position}) {
     EXPECT_EQ(parse_event_kind(name(k)), k) << name(k);
   }
   for (auto m : {nav::GyroMode::off, nav::GyroMode::settling, nav::GyroMode::gyrocompass, nav::GyroMode::directional}) {
