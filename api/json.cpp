@@ -114,6 +114,21 @@ Json state_json(const bus::Snapshot& s) {
   return j;
 }
 
+Json replay_json(const bus::ReplayStatus& r) {
+  Json files = Json::object();
+  std::uint64_t refused = 0;
+  for (const auto& [file, f] : r.files) {
+    files[file] = {{"lines", f.lines},
+                   {"refused", f.refused},
+                   {"refused_total", f.refused_total()},
+                   {"rejected", f.rejected},
+                   {"rejected_total", f.rejected_total()}};
+    refused += f.refused_total();
+  }
+  return {{"dir", r.dir}, {"pace", r.pace}, {"finished", r.finished}, {"session_s", r.session_s},
+          {"refused_total", refused}, {"files", std::move(files)}};
+}
+
 Json health_json(const bus::Snapshot& s) {
   const nav::NavigatorStatus& nav = s.navigator;
   Json j;
@@ -166,6 +181,7 @@ Json health_json(const bus::Snapshot& s) {
   j["odometer_invalid"] = nav.odometer_invalid;
   j["no_map"] = nav.no_map;
   j["dg_resets"] = nav.dg_resets;
+  if (s.replay) j["replay"] = replay_json(*s.replay);
   return j;
 }
 

@@ -42,8 +42,13 @@ Json state_json(const bus::Snapshot& s);
 // [strings], bus {delivered, overflow, reordered, late}, fusion {map_baro, …: {accepted, rejected,
 // last_innovation, last_test_ratio}}, inputs {odometer, gyro, magnetic, baro, gnss: {last_s,
 // stale}} (the navigator's view, last_s on the filter clock), gyro_mode, gyro_settled,
-// heading_initialised, dg_fallback, magnetic_deweighted, odometer_invalid, no_map, dg_resets.
+// heading_initialised, dg_fallback, magnetic_deweighted, odometer_invalid, no_map, dg_resets;
+// during a paced replay (plansd --replay --pace) also replay (replay_json).
 Json health_json(const bus::Snapshot& s);
+// /health's `replay`: dir, pace, finished, session_s (recorded time fed so far), refused_total, files
+// {"can.log", "nmea.log": {lines, refused {reason: count}, refused_total, rejected {reason: count},
+// rejected_total}}.
+Json replay_json(const bus::ReplayStatus& r);
 
 // One /track point: time (ms), lat_deg, lon_deg, height_m, heading_deg, speed_mps, sigma_north_m,
 // sigma_east_m.

@@ -19,6 +19,18 @@ std::string_view name(SensorId s) {
   return "?";
 }
 
+std::uint64_t LogFindings::refused_total() const {
+  std::uint64_t n = 0;
+  for (const auto& [reason, count] : refused) n += count;
+  return n;
+}
+
+std::uint64_t LogFindings::rejected_total() const {
+  std::uint64_t n = 0;
+  for (const auto& [reason, count] : rejected) n += count;
+  return n;
+}
+
 std::string_view name(Health h) {
   switch (h) {
     case Health::ok: return "ok";

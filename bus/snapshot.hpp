@@ -7,6 +7,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -54,6 +55,25 @@ struct Links {
   LinkHealth can, receiver;
 };
 
+// What a replay refused or saw rejected in one recorded log file, by reason (daemon/core/replay.hpp).
+struct LogFindings {
+  std::uint64_t lines = 0;                        // timestamped lines read (blank and comment lines not)
+  std::map<std::string, std::uint64_t> refused;   // unreadable lines and refused timestamps, by reason
+  std::map<std::string, std::uint64_t> rejected;  // read, but the decoder rejected the frame or sentence
+  std::uint64_t refused_total() const;
+  std::uint64_t rejected_total() const;
+};
+
+// A paced replay's own account (plansd --replay DIR --pace X), for /health's `replay`: the recorded
+// lines fed so far and what was refused, per file. Absent live and in the fast replay.
+struct ReplayStatus {
+  std::string dir;
+  double pace = 1;         // recorded seconds per wall second
+  bool finished = false;   // every line has been fed
+  double session_s = 0;    // recorded time fed so far, from the first accepted line
+  std::map<std::string, LogFindings> files;  // by file name ("can.log", "nmea.log")
+};
+
 // What the filter is told from outside it (the live daemon's main loop, once a second): storage's
 // health and the links'. Its problems count towards the snapshot's health at `health`.
 struct External {
@@ -61,6 +81,7 @@ struct External {
   std::vector<std::string> problems;
   std::string storage = "off";  // "ok", "off", or the storage fault
   Links links;
+  std::optional<ReplayStatus> replay;  // a paced replay's feeder
 };
 
 struct Snapshot {
@@ -81,6 +102,7 @@ struct Snapshot {
   std::string start;    // how the filter started: "resumed …" or "cold start: <why>"
   std::string storage;  // "ok", "off", or the storage fault
   Links links;
+  std::optional<ReplayStatus> replay;  // a paced replay only
 };
 
 // The state names in x's order (digest §7), as the API lists them.

@@ -364,6 +364,7 @@ std::shared_ptr<const bus::Snapshot> FilterCore::snapshot() const {
   s->start = config_.start_note;
   s->storage = external_.storage;
   s->links = external_.links;
+  s->replay = external_.replay;
   for (int i = 0; i < bus::kSensorIds; ++i) {
     const auto& h = health_[static_cast<std::size_t>(i)];
     auto& o = s->sensors[static_cast<std::size_t>(i)];

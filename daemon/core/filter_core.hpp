@@ -104,6 +104,7 @@ class FilterCore {
   void set_external(bus::External e) { external_ = std::move(e); }
   // Live only: UTC = bus time + offset until the receiver gives UTC (the system clock's idea).
   void set_utc_fallback(std::chrono::microseconds utc_minus_bus) { utc_fallback_ = utc_minus_bus; }
+  void clear_utc_fallback() { utc_fallback_.reset(); }
 
   std::shared_ptr<const bus::Snapshot> snapshot() const;  // the state now
   bool initialised() const { return nav_.has_value(); }

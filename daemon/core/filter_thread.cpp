@@ -24,6 +24,15 @@ FilterThread::FilterThread(CoreConfig config, const geomag::MagneticModel* model
 
 FilterThread::~FilterThread() { stop(); }
 
+void FilterThread::set_clock(Clock clock, std::optional<std::chrono::microseconds> utc_minus_bus) {
+  clock_ = std::move(clock);
+  if (utc_minus_bus) {
+    core_.set_utc_fallback(*utc_minus_bus);
+  } else {
+    core_.clear_utc_fallback();
+  }
+}
+
 void FilterThread::start() {
   if (thread_.joinable()) return;
   thread_ = std::jthread([this](std::stop_token s) { run(s); });
@@ -93,7 +102,7 @@ void FilterThread::run(std::stop_token stop) {
     // The clock moves on even when nothing arrives: what is older than the window is due now. One
     // reading of the clock for both, or a measurement stamped between two readings would be released
     // by the reorder stage after the core had already moved past it (and dropped uncounted).
-    const bus::BusTime horizon = bus_now() - window_;
+    const bus::BusTime horizon = now() - window_;
     reorder_.release_until(horizon, due);
     deliver();
     run_calls(false);

@@ -1,7 +1,9 @@
 // The one filter thread: it drains the bus queue, puts measurements in time order and runs the
-// FilterCore on them, publishing each snapshot. Live only (a replay runs the core directly).
+// FilterCore on them, publishing each snapshot. Live, and in plansd's paced replay (the fast replay
+// runs the core directly).
 //
-// The bus clock live is CLOCK_MONOTONIC (steady_clock): a wall-clock jump changes nothing here.
+// The bus clock live is CLOCK_MONOTONIC (steady_clock): a wall-clock jump changes nothing here. A
+// paced replay injects the session's virtual clock (set_clock).
 #pragma once
 
 #include <atomic>
@@ -39,6 +41,13 @@ class FilterThread {
   void set_fix_sink(FilterCore::FixSink sink) { core_.set_fix_sink(std::move(sink)); }
   void set_event_sink(FilterCore::EventSink sink) { core_.set_event_sink(std::move(sink)); }
   void set_step_sink(FilterCore::StepSink sink) { core_.set_step_sink(std::move(sink)); }
+  // Before start(): the bus clock the reorder window and the filter's advance run on, and UTC − bus
+  // time until the receiver gives UTC (nullopt: none, times stay null until then). Default: bus_now()
+  // and the system clock's idea of UTC at construction.
+  using Clock = std::function<bus::BusTime()>;
+  void set_clock(Clock clock, std::optional<std::chrono::microseconds> utc_minus_bus);
+  // Any thread: the bus time now on the filter's clock (for a command that needs "now").
+  bus::BusTime now() const { return clock_ ? clock_() : bus_now(); }
   // Any thread: health from outside the filter (storage, links), taken by the filter at its next round.
   void set_external(bus::External e);
   // Producers push here (any thread). Never blocks; a full queue counts the drop.
@@ -84,6 +93,7 @@ class FilterThread {
 
   bus::MeasurementQueue queue_;
   std::chrono::microseconds window_;
+  Clock clock_;  // empty: bus_now()
   bus::SnapshotPublisher& publisher_;
   FilterCore core_;
   bus::Reorderer reorder_;

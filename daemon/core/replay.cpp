@@ -40,18 +40,6 @@ std::string format_nmea_log_line(std::chrono::microseconds since_epoch, std::str
   return prefix + std::string(sentence);
 }
 
-std::uint64_t LogFindings::refused_total() const {
-  std::uint64_t n = 0;
-  for (const auto& [reason, count] : refused) n += count;
-  return n;
-}
-
-std::uint64_t LogFindings::rejected_total() const {
-  std::uint64_t n = 0;
-  for (const auto& [reason, count] : rejected) n += count;
-  return n;
-}
-
 namespace {
 
 // Counts a finding by reason and names the first few lines of each file and kind.
@@ -63,10 +51,18 @@ void note(std::map<std::string, std::uint64_t>& counts, std::vector<std::string>
   }
 }
 
+std::string seconds_text(double s) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.3f s", s);
+  return buf;
+}
+
+}  // namespace
+
 // Reads one log's lines in order, keeping the next timestamped one at hand for the merge.
-class LogCursor {
+class SessionReader::Cursor {
  public:
-  LogCursor(const std::filesystem::path& path, bool can, ReplayResult& result)
+  Cursor(const std::filesystem::path& path, bool can, ReplayResult& result)
       : in_(path), name_(path.filename().string()), can_(can), result_(&result) {
     advance();
   }
@@ -98,6 +94,7 @@ class LogCursor {
     while (!next_ && std::getline(in_, line)) {
       ++number_;
       if (line.empty() || line.front() != '(') continue;  // blank or comment lines, as canplayer
+      ++result_->findings[name_].lines;
       if (can_) {
         ++result_->can_lines;
         const auto r = can::parse_candump_line(line);
@@ -126,82 +123,101 @@ class LogCursor {
   std::size_t refused_named_ = 0, rejected_named_ = 0;
 };
 
-std::string seconds_text(double s) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.3f s", s);
-  return buf;
+SessionReader::SessionReader(const std::filesystem::path& dir, can::Layout layout,
+                             std::chrono::microseconds reorder_window)
+    : window_(reorder_window), can_in_(layout) {
+  if (!std::filesystem::exists(dir / "can.log") && !std::filesystem::exists(dir / "nmea.log")) {
+    throw std::runtime_error("replay: neither " + (dir / "can.log").string() + " nor " +
+                             (dir / "nmea.log").string() + " exists");
+  }
+  can_ = std::make_unique<Cursor>(dir / "can.log", true, result_);
+  nmea_ = std::make_unique<Cursor>(dir / "nmea.log", false, result_);
 }
 
-}  // namespace
+SessionReader::~SessionReader() = default;
+
+std::optional<bus::BusTime> SessionReader::peek() {
+  while (!pending_ && (can_->has() || nmea_->has())) {
+    // The earlier line first; on a tie the CAN frame (the order candump and the merge both keep).
+    Cursor& from = can_->has() && (!nmea_->has() || can_->time() <= nmea_->time()) ? *can_ : *nmea_;
+    // The merge keeps time order, so only a line earlier than its own file's previous ones lands
+    // before the latest accepted time; within the reorder window that is ordinary jitter.
+    if (last_ && from.time() + window_ < *last_) {
+      const auto item = from.take();
+      // candump's timestamps are Unix time: shown as UTC, so a stray old line is recognisable.
+      from.refuse(item.line, "timestamp goes back",
+                  iso8601(bus::UtcTime(item.time.time_since_epoch())) + " is " +
+                      seconds_text(bus::seconds(*last_) - bus::seconds(item.time)) +
+                      " before the session's latest accepted line (" +
+                      iso8601(bus::UtcTime(last_->time_since_epoch())) + ")");
+      continue;
+    }
+    pending_ = &from;
+  }
+  if (!pending_) return std::nullopt;
+  return pending_->time();
+}
+
+bool SessionReader::next(std::vector<bus::Measurement>& out) {
+  if (!peek()) return false;
+  Cursor& from = *pending_;
+  pending_ = nullptr;
+  const auto item = from.take();
+  if (!first_) first_ = item.time;
+  if (!last_ || item.time > *last_) last_ = item.time;
+  const auto start = out.size();
+  if (item.frame) {
+    can_in_.frame(item.time, *item.frame, out);
+  } else {
+    nmea_in_.line(item.time, item.sentence, out);
+  }
+  for (auto m = out.begin() + static_cast<std::ptrdiff_t>(start); m != out.end(); ++m) {
+    if (const auto* r = std::get_if<bus::Rejected>(&m->payload); r && !r->counter_only) {
+      const auto colon = r->cause.find(':');
+      from.reject(item.line, r->cause.substr(0, colon), colon == std::string::npos ? "" : r->cause.substr(colon + 2));
+    }
+  }
+  return true;
+}
+
+const ReplayResult& SessionReader::result() {
+  result_.can_stats = can_in_.stats();
+  result_.nmea_counters = nmea_in_.counters();
+  if (first_) result_.session_s = bus::seconds(*last_) - bus::seconds(*first_);
+  return result_;
+}
 
 ReplayResult replay(const ReplayOptions& o) {
   const auto start = std::chrono::steady_clock::now();
-  ReplayResult result;
-  LogCursor can_log(o.dir / "can.log", true, result);
-  LogCursor nmea_log(o.dir / "nmea.log", false, result);
-  if (!std::filesystem::exists(o.dir / "can.log") && !std::filesystem::exists(o.dir / "nmea.log")) {
-    throw std::runtime_error("replay: neither " + (o.dir / "can.log").string() + " nor " +
-                             (o.dir / "nmea.log").string() + " exists");
-  }
+  SessionReader reader(o.dir, o.layout, o.reorder_window);
   FilterCore core(o.core, o.model, o.map, o.on_snapshot, o.on_track);
   if (o.on_state) core.set_state_sink(o.on_state);
   if (o.on_fix) core.set_fix_sink(o.on_fix);
   if (o.on_event) core.set_event_sink(o.on_event);
   if (o.on_step) core.set_step_sink(o.on_step);
-  CanIngest can_in(o.layout);
-  NmeaIngest nmea_in;
   bus::Reorderer reorder(o.reorder_window);
   std::vector<bus::Measurement> decoded, due;
-  std::optional<bus::BusTime> first, last;
+  std::uint64_t measurements = 0;
   auto deliver = [&](std::vector<bus::Measurement>& ms) {
     for (const auto& m : ms) {
       core.take(m);
-      ++result.measurements;
+      ++measurements;
     }
     ms.clear();
   };
-  while (can_log.has() || nmea_log.has()) {
-    // The earlier line first; on a tie the CAN frame (the order candump and the merge both keep).
-    const bool take_can = can_log.has() && (!nmea_log.has() || can_log.time() <= nmea_log.time());
-    LogCursor& from = take_can ? can_log : nmea_log;
-    auto item = from.take();
-    // The merge keeps time order, so only a line earlier than its own file's previous ones lands
-    // before the latest accepted time; within the reorder window that is ordinary jitter.
-    if (last && item.time + o.reorder_window < *last) {
-      // candump's timestamps are Unix time: shown as UTC, so a stray old line is recognisable.
-      from.refuse(item.line, "timestamp goes back",
-                  iso8601(bus::UtcTime(item.time.time_since_epoch())) + " is " +
-                      seconds_text(bus::seconds(*last) - bus::seconds(item.time)) +
-                      " before the session's latest accepted line (" +
-                      iso8601(bus::UtcTime(last->time_since_epoch())) + ")");
-      continue;
-    }
-    if (!first) first = item.time;
-    if (!last || item.time > *last) last = item.time;
-    if (item.frame) {
-      can_in.frame(item.time, *item.frame, decoded);
-    } else {
-      nmea_in.line(item.time, item.sentence, decoded);
-    }
-    for (const auto& m : decoded) {
-      if (const auto* r = std::get_if<bus::Rejected>(&m.payload); r && !r->counter_only) {
-        const auto colon = r->cause.find(':');
-        from.reject(item.line, r->cause.substr(0, colon), colon == std::string::npos ? "" : r->cause.substr(colon + 2));
-      }
-    }
+  while (reader.next(decoded)) {
     for (auto& m : decoded) reorder.add(std::move(m));
     decoded.clear();
     reorder.release(due);
-    core.set_bus_stats({result.measurements, 0, reorder.reordered(), reorder.late()});
+    core.set_bus_stats({measurements, 0, reorder.reordered(), reorder.late()});
     deliver(due);
   }
   reorder.flush(due);
   deliver(due);
   core.emit_state();
+  ReplayResult result = reader.result();
+  result.measurements = measurements;
   result.final_snapshot = core.snapshot();
-  result.can_stats = can_in.stats();
-  result.nmea_counters = nmea_in.counters();
-  if (first) result.session_s = bus::seconds(*last) - bus::seconds(*first);
   result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }

@@ -32,13 +32,8 @@ struct ReplayOptions {
   FilterCore::StepSink on_step;    // the smoother's record
 };
 
-// What a replay refused or saw rejected in one log file, by reason.
-struct LogFindings {
-  std::map<std::string, std::uint64_t> refused;   // unreadable lines and refused timestamps, by reason
-  std::map<std::string, std::uint64_t> rejected;  // read, but the decoder rejected the frame or sentence
-  std::uint64_t refused_total() const;
-  std::uint64_t rejected_total() const;
-};
+// What a replay refused or saw rejected in one log file, by reason, and its lines read.
+using LogFindings = bus::LogFindings;
 
 struct ReplayResult {
   std::uint64_t can_lines = 0, nmea_lines = 0;  // timestamped lines read (blank and comment lines not)
@@ -65,6 +60,39 @@ inline constexpr std::size_t kNamedLines = 5;  // lines named per file and kind;
 // and the filter would drop it as late. Unreadable lines (no timestamp, malformed frame or prefix)
 // are refused too. Throws std::runtime_error naming the file when neither log can be opened.
 ReplayResult replay(const ReplayOptions& options);
+
+// A recorded session's lines in time order, decoded as live: the merge of can.log and nmea.log,
+// refusals and decoder rejections counted in result(). replay() runs on it as fast as it can; plansd's
+// paced replay feeds it through the live threads, each line when it is due.
+class SessionReader {
+ public:
+  // Throws std::runtime_error naming the files when neither log exists.
+  SessionReader(const std::filesystem::path& dir, can::Layout layout, std::chrono::microseconds reorder_window);
+  ~SessionReader();
+  SessionReader(const SessionReader&) = delete;
+  SessionReader& operator=(const SessionReader&) = delete;
+  // The time of the next line that will be accepted (refused lines before it are skipped and
+  // counted now); nullopt at the end of both logs.
+  std::optional<bus::BusTime> peek();
+  // Takes that line and appends its measurements (the ingest's output, rejections included) to out;
+  // false at the end.
+  bool next(std::vector<bus::Measurement>& out);
+  // Counts so far: lines, refusals, rejections, session_s, the decoders' statistics.
+  const ReplayResult& result();
+  // The first accepted line's time, and the latest (none before the first).
+  std::optional<bus::BusTime> first() const { return first_; }
+  std::optional<bus::BusTime> last() const { return last_; }
+
+ private:
+  class Cursor;
+  ReplayResult result_;
+  std::chrono::microseconds window_;
+  std::unique_ptr<Cursor> can_, nmea_;
+  CanIngest can_in_;
+  NmeaIngest nmea_in_;
+  std::optional<bus::BusTime> first_, last_;
+  Cursor* pending_ = nullptr;  // the cursor peek() chose, until next()
+};
 
 // One nmea.log line: "(seconds.micro) SENTENCE". nullopt if it has no valid prefix.
 struct NmeaLogLine {

@@ -18,33 +18,20 @@
 #include "daemon/core/ingest.hpp"
 #include "daemon/core/recorder.hpp"
 #include "daemon/core/systemd.hpp"
-#include "daemon/plansd/operator.hpp"
-#include "daemon/plansd/persistence.hpp"
-#include "daemon/plansd/setup.hpp"
+#include "daemon/plansd/pipeline.hpp"
 
 namespace plans::plansd {
 
 namespace {
 
-using geodesy::deg;
-
 std::chrono::microseconds utc_now() {
   return std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch());
 }
 
-std::string status_line(const bus::Snapshot* s) {
-  if (s == nullptr) return "not started";
-  if (!s->initialised) {
-    std::string line = "not navigating";
-    for (std::size_t i = 0; i < s->problems.size(); ++i) line += (i == 0 ? ": " : "; ") + s->problems[i];
-    return line;
-  }
-  char buf[160];
-  std::snprintf(buf, sizeof buf, "%s: %.5f %.5f, heading %.1f deg, %.1f km/h, sigma %.0f m",
-                std::string(bus::name(s->health)).c_str(), s->solution.position.lat_rad / deg,
-                s->solution.position.lon_rad / deg, s->solution.heading_rad / deg, s->solution.speed_mps * 3.6,
-                std::hypot(s->solution.sigma_north_m, s->solution.sigma_east_m));
-  return buf;
+// A link that is not up is a problem of its own (the sensors behind it fall silent too).
+void link_down(bus::External& e, std::string why) {
+  e.problems.push_back(std::move(why));
+  if (e.health == bus::Health::ok) e.health = bus::Health::degraded;
 }
 
 // $PPLVH from the snapshot: the filter's velocity and height, stamped with the solution's UTC.
@@ -96,57 +83,14 @@ std::vector<std::string> apply_reload(const config::DaemonConfig& next, config::
   return restart;
 }
 
-int run_live(const config::DaemonConfig& c, daemon::Logger& log, const Reload& reload) {
-  config::DaemonConfig running = c;  // what SIGHUP has applied
-  // Signals are taken synchronously by this thread; every other thread inherits them blocked.
-  sigset_t signals;
-  sigemptyset(&signals);
-  for (int s : {SIGTERM, SIGINT, SIGHUP}) sigaddset(&signals, s);
-  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
-  // A file-size limit (RLIMIT_FSIZE) reached by the database must be a storage fault (EFBIG), which
-  // storage reports and recovers from, not the default SIGXFSZ that kills the daemon.
-  ::signal(SIGXFSZ, SIG_IGN);
+namespace {
 
-  daemon::Notifier notifier;
-  const api::AuthConfig auth = c.api.enabled ? api_auth(c.api, log) : api::AuthConfig{};
-  const auto data = load_data(c);
-  log.info("magnetic model " + data->model.name() + ", elevation map with " +
-           std::to_string(data->map.tiles().size()) + " tiles");
-  std::unique_ptr<daemon::SessionRecorder> recorder;
-  if (!c.record.dir.empty()) {
-    recorder = std::make_unique<daemon::SessionRecorder>(c.record.dir, c.can.interface);
-    log.notice("recording the raw traffic into " + c.record.dir.string());
-  }
-
-  auto core = core_config(c);
-  Persistence storage(c, core, log);  // decides resume or cold start into core
-  bus::SnapshotPublisher publisher;
-  // The live stream's subscribers: before the filter, which publishes its events and fixes to it.
-  api::StreamHub stream(c.api.max_stream_clients);
-  daemon::FilterThread filter(core, &data->model, &data->map, c.bus.queue_capacity,
-                              std::chrono::microseconds(std::llround(c.bus.reorder_window_s * 1e6)), publisher,
-                              [&storage](const daemon::TrackPoint& p) { storage.track(p); });
-  filter.set_state_sink([&storage](const nav::NavigatorState& s, std::optional<bus::UtcTime> utc) {
-    storage.state(s, utc);
-  });
-  {
-    auto journal = plansd::journal(&storage, log);
-    filter.set_fix_sink([&stream, on_fix = std::move(journal.on_fix)](const nav::FixReport& f,
-                                                                      std::optional<bus::UtcTime> utc) {
-      if (on_fix) on_fix(f, utc);
-      api::publish_fix(stream, f, utc);
-    });
-    filter.set_event_sink([&stream, on_event = std::move(journal.on_event)](const daemon::CoreEvent& e) {
-      on_event(e);
-      api::publish_event(stream, e.time, daemon::name(e.kind), e.detail);
-    });
-    filter.set_step_sink(std::move(journal.on_step));
-  }
-  storage.restart(std::string("plansd ") + PLANS_VERSION + " started");
-  filter.start();
-
-  std::unique_ptr<socketcan::CanReceiver> can;
-  if (c.can.enabled) {
+// The CAN bus through SocketCAN: frames decoded by the ingest, stamped with their kernel receive
+// time (the bus clock), recorded when [record] dir is set.
+class CanSource : public Source {
+ public:
+  CanSource(const config::DaemonConfig& c, daemon::FilterThread& filter, daemon::SessionRecorder* recorder,
+            daemon::Logger& log) {
     socketcan::ReceiverConfig rc;
     rc.socket.interface = c.can.interface;
     for (std::uint32_t i = 0; i < 6; ++i) rc.socket.ids.push_back({c.can.base_id + i, false});
@@ -154,9 +98,9 @@ int run_live(const config::DaemonConfig& c, daemon::Logger& log, const Reload& r
     rc.backoff.max = std::chrono::milliseconds(c.can.reopen_backoff_max_ms);
     auto ingest = std::make_shared<daemon::CanIngest>(can::Layout(c.can.base_id));
     auto scratch = std::make_shared<std::vector<bus::Measurement>>();
-    can = std::make_unique<socketcan::CanReceiver>(
+    can_ = std::make_unique<socketcan::CanReceiver>(
         rc,
-        [&filter, &recorder, ingest, scratch](const socketcan::ReceivedFrame& f) {
+        [&filter, recorder, ingest, scratch](const socketcan::ReceivedFrame& f) {
           if (recorder) {
             const auto when = f.kernel_time ? std::chrono::duration_cast<std::chrono::microseconds>(
                                                   f.kernel_time->time_since_epoch())
@@ -175,21 +119,39 @@ int run_live(const config::DaemonConfig& c, daemon::Logger& log, const Reload& r
             log.warning("CAN " + s.interface + " down: " + s.reason);
           }
         });
-    can->start();
+  }
+  void start() override { can_->start(); }
+  void stop() override { can_->stop(); }
+  void tick(const bus::Snapshot*, const config::DaemonConfig&, bus::External& e) override {
+    const auto st = can_->stats();
+    const auto status = can_->status();
+    e.links.can = {std::string(socketcan::to_string(status.state)), st.connects, st.losses, st.drops, 0};
+    if (status.state != socketcan::LinkState::up) {
+      link_down(e, "CAN " + status.interface + " " + std::string(socketcan::to_string(status.state)) +
+                       (status.reason.empty() ? "" : ": " + status.reason));
+    }
   }
 
-  std::unique_ptr<serial::SerialLink> receiver;
-  if (!c.receiver.device.empty()) {
+ private:
+  std::unique_ptr<socketcan::CanReceiver> can_;
+};
+
+// The receiver on its serial port: bytes framed into NMEA sentences by the ingest, recorded when
+// [record] dir is set; the aiding sentence written to it once a tick when [receiver] aiding is on.
+class SerialSource : public Source {
+ public:
+  SerialSource(const config::DaemonConfig& c, daemon::FilterThread& filter, daemon::SessionRecorder* recorder,
+               daemon::Logger& log) {
     serial::LinkConfig lc;
     lc.port.device = c.receiver.device;
     lc.port.baud_bps = static_cast<std::uint32_t>(c.receiver.baud);
     auto ingest = std::make_shared<daemon::NmeaIngest>();
     auto scratch = std::make_shared<std::vector<bus::Measurement>>();
     auto lines = std::make_shared<std::vector<std::string>>();
-    receiver = std::make_unique<serial::SerialLink>(
+    receiver_ = std::make_unique<serial::SerialLink>(
         lc,
-        [&filter, &recorder, ingest, scratch, lines](std::span<const std::byte> bytes,
-                                                     serial::MonotonicClock::time_point when) {
+        [&filter, recorder, ingest, scratch, lines](std::span<const std::byte> bytes,
+                                                    serial::MonotonicClock::time_point when) {
           const std::string_view chunk(reinterpret_cast<const char*>(bytes.data()), bytes.size());
           ingest->bytes(daemon::bus_time_of(when), chunk, *scratch, recorder ? lines.get() : nullptr);
           for (auto& m : *scratch) filter.queue().push(std::move(m));
@@ -204,105 +166,55 @@ int run_live(const config::DaemonConfig& c, daemon::Logger& log, const Reload& r
           if (s.state == serial::LinkState::connected) log.notice("receiver " + s.device + " connected");
           if (s.state == serial::LinkState::disconnected) log.warning("receiver " + s.device + ": " + s.reason);
         });
-    receiver->start();
+  }
+  void start() override { receiver_->start(); }
+  void stop() override { receiver_->stop(); }
+  void tick(const bus::Snapshot* latest, const config::DaemonConfig& running, bus::External& e) override {
+    if (running.receiver.aiding && latest) {
+      if (auto line = aiding_sentence(*latest)) receiver_->write_line(*line);
+    }
+    const auto st = receiver_->stats();
+    e.links.receiver = {std::string(serial::to_string(receiver_->state())), st.connects,
+                        st.read_errors + st.write_errors, 0, st.write_drops};
+    if (receiver_->state() != serial::LinkState::connected) {
+      link_down(e, "receiver " + running.receiver.device + " " + std::string(serial::to_string(receiver_->state())));
+    }
   }
 
-  std::unique_ptr<api::ApiServer> server;
-  OperatorContext operator_context{c, filter, storage, publisher, stream, log};
-  if (c.api.enabled) {
-    api::ApiConfig ac{c.api.listen.host, c.api.listen.port};
-    ac.max_stream_clients = c.api.max_stream_clients;
-    ac.auth = auth;
-    server = std::make_unique<api::ApiServer>(ac, publisher, &storage, &storage.records(), &stream);
-    add_operator_endpoints(*server, operator_context);
-    server->set_metrics_source([&storage, &filter] {
-      api::DaemonMetrics m;
-      const auto w = storage.writer_status();
-      m.storage = api::DaemonMetrics::Storage{w.rows_written, w.dropped_rows, w.pending_rows, w.ok};
-      m.bus_queue = api::DaemonMetrics::Queue{filter.queue().depth(), filter.queue().capacity()};
-      const auto steps = filter.step_stats();
-      m.filter_steps = api::DaemonMetrics::Steps{steps.steps, steps.seconds_total, steps.seconds_max};
-      return m;
-    });
-    server->start();
-    log.info("API listening on " + config::format_listen_address(c.api.listen) + " (port " +
-             std::to_string(server->port()) + ")");
-  }
+ private:
+  std::unique_ptr<serial::SerialLink> receiver_;
+};
 
-  notifier.ready("started");
-  log.notice("plansd started");
-  const auto watchdog = notifier.watchdog_interval();
-  auto tick = std::chrono::milliseconds(1000);
-  if (watchdog) tick = std::min(tick, std::chrono::duration_cast<std::chrono::milliseconds>(*watchdog / 3));
-  int exit_status = 0;
-  std::string stop_reason = "stopping";
-  auto last_status = std::chrono::steady_clock::now() - std::chrono::hours(1);
-  for (;;) {
-    const timespec timeout{static_cast<time_t>(tick.count() / 1000), static_cast<long>(tick.count() % 1000) * 1000000L};
-    siginfo_t info{};
-    const int sig = sigtimedwait(&signals, &info, &timeout);
-    if (sig == SIGTERM || sig == SIGINT) {
-      stop_reason = std::string("stopping on ") + (sig == SIGTERM ? "SIGTERM" : "SIGINT");
-      log.notice(stop_reason);
-      break;
-    }
-    if (sig == SIGHUP) {
-      notifier.reloading();
-      try {
-        const auto next = reload ? reload() : running;
-        for (const auto& line : apply_reload(next, running, recorder.get(), log)) log.warning("SIGHUP: " + line);
-      } catch (const std::exception& e) {
-        log.err(std::string("SIGHUP: keeping the running configuration: ") + e.what());
-      }
-      notifier.ready("reloaded");
-    }
-    const auto snap = publisher.latest();
-    if (receiver && running.receiver.aiding && snap) {
-      if (auto line = aiding_sentence(*snap)) receiver->write_line(*line);
-    }
-    {
-      auto [health, problems, state] = storage.health(log);
-      bus::External e{health, std::move(problems), std::move(state), {}};
-      // A link that is not up is a problem of its own (the sensors behind it fall silent too).
-      auto link_down = [&e](std::string why) {
-        e.problems.push_back(std::move(why));
-        if (e.health == bus::Health::ok) e.health = bus::Health::degraded;
-      };
-      if (can) {
-        const auto st = can->stats();
-        const auto status = can->status();
-        e.links.can = {std::string(socketcan::to_string(status.state)), st.connects, st.losses, st.drops, 0};
-        if (status.state != socketcan::LinkState::up) {
-          link_down("CAN " + status.interface + " " + std::string(socketcan::to_string(status.state)) +
-                    (status.reason.empty() ? "" : ": " + status.reason));
-        }
-      }
-      if (receiver) {
-        const auto st = receiver->stats();
-        e.links.receiver = {std::string(serial::to_string(receiver->state())), st.connects,
-                            st.read_errors + st.write_errors, 0, st.write_drops};
-        if (receiver->state() != serial::LinkState::connected) {
-          link_down("receiver " + running.receiver.device + " " +
-                    std::string(serial::to_string(receiver->state())));
-        }
-      }
-      filter.set_external(std::move(e));
-    }
-    notifier.watchdog();
-    if (std::chrono::steady_clock::now() - last_status >= std::chrono::seconds(10)) {
-      last_status = std::chrono::steady_clock::now();
-      notifier.status(status_line(snap.get()));
-    }
+}  // namespace
+
+int run_live(const config::DaemonConfig& c, daemon::Logger& log, const Reload& reload) {
+  const sigset_t signals = block_signals();
+  daemon::Notifier notifier;
+  const api::AuthConfig auth = c.api.enabled ? api_auth(c.api, log) : api::AuthConfig{};
+  const auto data = load_data(c);
+  log.info("magnetic model " + data->model.name() + ", elevation map with " +
+           std::to_string(data->map.tiles().size()) + " tiles");
+  std::unique_ptr<daemon::SessionRecorder> recorder;
+  if (!c.record.dir.empty()) {
+    recorder = std::make_unique<daemon::SessionRecorder>(c.record.dir, c.can.interface);
+    log.notice("recording the raw traffic into " + c.record.dir.string());
   }
-  notifier.stopping();
-  storage.restart(stop_reason);
-  if (server) server->stop();
-  if (can) can->stop();
-  if (receiver) receiver->stop();
-  filter.stop();  // its final state goes to storage
-  if (!storage.flush()) log.warning("storage: not everything could be written before the stop");
-  log.notice("final state: " + status_line(filter.final_snapshot().get()));
-  return exit_status;
+  PipelineOptions options;
+  options.started = std::string("plansd ") + PLANS_VERSION + " started";
+  options.on_hup = [&reload, &recorder, &log](config::DaemonConfig& running) {
+    try {
+      const auto next = reload ? reload() : running;
+      for (const auto& line : apply_reload(next, running, recorder.get(), log)) log.warning("SIGHUP: " + line);
+    } catch (const std::exception& e) {
+      log.err(std::string("SIGHUP: keeping the running configuration: ") + e.what());
+    }
+  };
+  Pipeline pipeline(c, *data, auth, log, std::move(options));
+  if (c.can.enabled) pipeline.add(std::make_unique<CanSource>(c, pipeline.filter(), recorder.get(), log));
+  if (!c.receiver.device.empty()) {
+    pipeline.add(std::make_unique<SerialSource>(c, pipeline.filter(), recorder.get(), log));
+  }
+  return pipeline.run(signals, notifier);
 }
 
 }  // namespace plans::plansd

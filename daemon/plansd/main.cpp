@@ -1,4 +1,5 @@
 // plansd: the PLANS navigation daemon.
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -13,13 +14,16 @@
 #include "daemon/core/log.hpp"
 #include "daemon/core/replay.hpp"
 #include "daemon/plansd/live.hpp"
+#include "daemon/plansd/paced_replay.hpp"
 #include "daemon/plansd/persistence.hpp"
+#include "daemon/plansd/replay_report.hpp"
 #include "daemon/plansd/setup.hpp"
 
 namespace {
 
 constexpr const char* kUsage = R"(usage: plansd [--config FILE] [--record DIR] [--listen HOST:PORT] [--db FILE]
        plansd --replay DIR [--config FILE] [--db FILE] [--track-csv FILE] [--lenient]
+       plansd --replay DIR --pace X [--hold] [--config FILE] [--db FILE] [--listen HOST:PORT] [--lenient]
        plansd --check-config FILE
        plansd --print-config [--config FILE]
 
@@ -40,8 +44,18 @@ extended Kalman filter; the solution is served over HTTP/JSON (default 127.0.0.1
                       sentences the decoders rejected, and the session time of the accepted lines.
                       A line is refused when it cannot be read (timestamp, frame, prefix) or its
                       timestamp goes back by more than [bus] reorder_window_s; exit status 1 then
+  --pace X            with --replay: replay the session at X times real time (X > 0: 1 as recorded,
+                      60 a minute a second) with everything up as live: the API (its stream and
+                      operator endpoints), storage and the filter thread on the session's clock
+                      (the recorded time, held back to the feed so no line is ever late). Exits at
+                      the end with the fast replay's summary and exit status. /api/v1/health carries
+                      `replay` (lines read, refused and rejected per file and reason). Stored in
+                      --db FILE; without it in a temporary database removed at exit: a replay never
+                      writes the configured [storage] database (the vehicle's own record)
+  --hold              with --pace: after the last line stay up, answering on the final state, until
+                      SIGTERM or SIGINT (exit status as without --hold)
   --lenient           with --replay: exit 0 even when lines were refused (still reported)
-  --track-csv FILE    with --replay: write the fused 1 Hz track as CSV ("-" for stdout), one row per
+  --track-csv FILE    with --replay (not --pace): write the fused 1 Hz track as CSV ("-" for stdout), one row per
                       track point once the session has given UTC (docs/interfaces.md, "Track CSV")
   --check-config FILE validate the configuration and exit (0 valid, 1 invalid: every error listed)
   --print-config      print the effective configuration as TOML and exit
@@ -63,14 +77,30 @@ line), 2 bad usage.
 struct Options {
   std::optional<std::filesystem::path> config, record, replay, track_csv, check, db;
   std::optional<std::string> listen;
+  std::optional<double> pace;
   bool print_config = false;
   bool lenient = false;
+  bool hold = false;
 };
 
 class UsageError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+// --pace X: recorded seconds per wall second, a finite number > 0.
+double pace_value(const std::string& text) {
+  std::size_t used = 0;
+  double x = 0;
+  try {
+    x = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || !std::isfinite(x)) throw UsageError("--pace needs a number, not '" + text + "'");
+  if (x <= 0) throw UsageError("--pace must be > 0 (recorded seconds per second), not " + text);
+  return x;
+}
 
 Options parse(const std::vector<std::string>& args) {
   Options o;
@@ -79,16 +109,19 @@ Options parse(const std::vector<std::string>& args) {
       {"--track-csv", &Options::track_csv}, {"--check-config", &Options::check}, {"--db", &Options::db}};
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
-    if (a == "--print-config" || a == "--lenient") {
-      (a == "--lenient" ? o.lenient : o.print_config) = true;
+    if (a == "--print-config" || a == "--lenient" || a == "--hold") {
+      (a == "--lenient" ? o.lenient : a == "--hold" ? o.hold : o.print_config) = true;
       continue;
     }
-    const bool is_listen = a == "--listen";
+    const bool is_listen = a == "--listen", is_pace = a == "--pace";
     const auto p = paths.find(a);
-    if (p == paths.end() && !is_listen) throw UsageError("unknown option '" + a + "'");
+    if (p == paths.end() && !is_listen && !is_pace) throw UsageError("unknown option '" + a + "'");
     if (i + 1 >= args.size() || args[i + 1].empty()) throw UsageError(a + " needs a value");
     if (is_listen) {
       o.listen = args[++i];
+    } else if (is_pace) {
+      if (o.pace) throw UsageError("--pace given twice");
+      o.pace = pace_value(args[++i]);
     } else {
       if (o.*(p->second)) throw UsageError(a + " given twice");
       o.*(p->second) = std::filesystem::path(args[++i]);
@@ -96,6 +129,9 @@ Options parse(const std::vector<std::string>& args) {
   }
   if (o.track_csv && !o.replay) throw UsageError("--track-csv needs --replay");
   if (o.lenient && !o.replay) throw UsageError("--lenient needs --replay");
+  if (o.pace && !o.replay) throw UsageError("--pace needs --replay");
+  if (o.hold && !o.pace) throw UsageError("--hold needs --pace");
+  if (o.pace && o.track_csv) throw UsageError("--track-csv is the fast replay's (without --pace): the API's /track serves a paced one");
   if (o.check && (o.replay || o.record || o.print_config)) throw UsageError("--check-config stands alone");
   if (o.replay && o.record) throw UsageError("--record and --replay exclude each other");
   return o;
@@ -155,33 +191,10 @@ int replay(const Options& o, const plans::config::DaemonConfig& c, plans::daemon
   if (storage) storage->restart("replay of " + o.replay->string() + " finished");
   if (storage && !storage->flush()) log.warning("storage: not everything could be written");
   if (csv) csv->flush();
-  for (const auto& bad : r.bad_lines) log.warning("refused " + bad);
-  for (const auto& bad : r.rejected_lines) log.notice("rejected by the decoder: " + bad);
-  std::uint64_t refused = 0;
-  for (const auto& [log_name, f] : r.findings) {
-    refused += f.refused_total();
-    auto list = [&log_name = log_name](const char* what, const std::map<std::string, std::uint64_t>& by_reason, std::uint64_t total) {
-      std::string line = log_name + ": " + std::to_string(total) + " line" + (total == 1 ? "" : "s") + " " + what + " (";
-      bool first = true;
-      for (const auto& [reason, count] : by_reason) {
-        line += (first ? "" : ", ") + std::to_string(count) + " " + reason;
-        first = false;
-      }
-      return line + ")";
-    };
-    if (f.refused_total() > 0) log.warning(list("refused", f.refused, f.refused_total()));
-    if (f.rejected_total() > 0) log.notice(list("rejected by the decoder", f.rejected, f.rejected_total()));
-  }
-  char summary[320];
-  std::snprintf(summary, sizeof summary,
-                "replayed %s: %llu CAN frames, %llu NMEA lines read, %llu refused; %.0f s of session in %.2f s "
-                "(%.0fx real time)",
-                o.replay->string().c_str(), static_cast<unsigned long long>(r.can_lines),
-                static_cast<unsigned long long>(r.nmea_lines), static_cast<unsigned long long>(refused), r.session_s,
-                r.wall_s, r.wall_s > 0 ? r.session_s / r.wall_s : 0.0);
-  log.notice(summary);
+  const auto refused = plansd::log_replay_summary(r, *o.replay, log);
   if (r.final_snapshot && r.final_snapshot->initialised) {
     const auto& s = *r.final_snapshot;
+    char summary[320];
     std::snprintf(summary, sizeof summary, "final: %.6f %.6f, heading %.2f deg, sigma %.0f/%.0f m, %s",
                   s.solution.position.lat_rad / geodesy::deg, s.solution.position.lon_rad / geodesy::deg,
                   s.solution.heading_rad / geodesy::deg, s.solution.sigma_north_m, s.solution.sigma_east_m,
@@ -190,12 +203,7 @@ int replay(const Options& o, const plans::config::DaemonConfig& c, plans::daemon
   } else {
     log.warning("the filter never started: no start position in the configuration and no fix in the session");
   }
-  if (refused > 0 && !o.lenient) {
-    log.err("plansd: " + std::to_string(refused) + " line" + (refused == 1 ? " was" : "s were") +
-            " refused (listed above): exit status 1 (--lenient accepts them)");
-    return 1;
-  }
-  return 0;
+  return plansd::replay_exit_status(refused, o.lenient, log);
 }
 
 }  // namespace
@@ -233,6 +241,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     log.set_threshold(plansd::log_threshold(c.log.level));
+    if (o.replay && o.pace) return plansd::run_paced(c, {*o.replay, *o.pace, o.hold, o.lenient, o.db}, log);
     if (o.replay) return replay(o, c, log);
     return plansd::run_live(c, log, [&o] { return configuration(o); });
   } catch (const config::ConfigError& e) {

@@ -204,6 +204,37 @@ TEST(HealthJson, TheLinksCountersAreShown) {
   EXPECT_EQ(j["links"]["receiver"]["write_drops"], 0);
 }
 
+TEST(HealthJson, APacedReplaysRefusalsByFileAndReasonAndOnlyThen) {
+  auto s = sample_snapshot(65.0, 25.0);
+  EXPECT_FALSE(health_json(s).contains("replay")) << "live: no replay object";
+  bus::ReplayStatus r;
+  r.dir = "/tmp/session";
+  r.pace = 10;
+  r.session_s = 42.5;
+  r.files["can.log"].lines = 1000;
+  r.files["can.log"].refused = {{"unreadable candump line", 2}, {"timestamp goes back", 1}};
+  r.files["can.log"].rejected = {{"bad CRC", 4}};
+  r.files["nmea.log"].lines = 50;
+  s.replay = r;
+  const auto j = health_json(s)["replay"];
+  EXPECT_EQ(keys(j), (std::set<std::string>{"dir", "pace", "finished", "session_s", "refused_total", "files"}));
+  EXPECT_EQ(j["dir"], "/tmp/session");
+  EXPECT_EQ(j["pace"], 10.0);
+  EXPECT_EQ(j["finished"], false);
+  EXPECT_EQ(j["session_s"], 42.5);
+  EXPECT_EQ(j["refused_total"], 3);
+  const auto& can = j["files"]["can.log"];
+  EXPECT_EQ(keys(can), (std::set<std::string>{"lines", "refused", "refused_total", "rejected", "rejected_total"}));
+  EXPECT_EQ(can["lines"], 1000);
+  EXPECT_EQ(can["refused"]["unreadable candump line"], 2);
+  EXPECT_EQ(can["refused"]["timestamp goes back"], 1);
+  EXPECT_EQ(can["refused_total"], 3);
+  EXPECT_EQ(can["rejected"]["bad CRC"], 4);
+  EXPECT_EQ(can["rejected_total"], 4);
+  EXPECT_EQ(j["files"]["nmea.log"]["refused"], Json::object());
+  EXPECT_EQ(j["files"]["nmea.log"]["refused_total"], 0);
+}
+
 TEST(HealthJson, StatusNames) {
   auto s = sample_snapshot(65.0, 25.0);
   s.health = bus::Health::ok;

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <sstream>
 #include <thread>
 
@@ -63,6 +64,34 @@ TEST(FilterThread, AFullQueueCountsItsDrops) {
   ft.stop();
   EXPECT_EQ(ft.final_snapshot()->bus.overflow, 12u);
   EXPECT_EQ(ft.final_snapshot()->health, bus::Health::fault);  // no odometer: cannot navigate
+}
+
+// A paced replay's clock: the filter releases and advances on it, not on the steady clock, and the
+// UTC before the receiver's is the one given (here: none, so times stay null).
+TEST(FilterThread, AnInjectedClockDrivesTheReorderWindowAndTheAdvance) {
+  bus::SnapshotPublisher pub;
+  FilterThread ft(started(), nullptr, nullptr, 64, std::chrono::milliseconds(500), pub);
+  const bus::BusTime t0(std::chrono::seconds(1733000000));
+  std::atomic<std::int64_t> now_us{(t0 + std::chrono::milliseconds(500)).time_since_epoch().count()};
+  ft.set_clock([&] { return bus::BusTime(std::chrono::microseconds(now_us.load())); }, std::nullopt);
+  EXPECT_EQ(ft.now(), t0 + std::chrono::milliseconds(500));
+  ft.start();
+  ft.queue().push({t0 + std::chrono::seconds(1), bus::OdometerSample{{1, 3, false, false}}});
+  // Within the window on the injected clock: held, however long it waits in real time.
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  auto s = pub.latest();
+  ASSERT_TRUE(s);
+  EXPECT_EQ(s->sensors[static_cast<int>(bus::SensorId::odometer)].frames, 0u);
+  EXPECT_DOUBLE_EQ(s->bus_time_s, bus::seconds(t0));  // advanced to the horizon: clock − window
+  now_us = (t0 + std::chrono::seconds(3)).time_since_epoch().count();
+  for (int i = 0; i < 100 && pub.latest()->sensors[static_cast<int>(bus::SensorId::odometer)].frames == 0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  s = pub.latest();
+  EXPECT_EQ(s->sensors[static_cast<int>(bus::SensorId::odometer)].frames, 1u);
+  EXPECT_NEAR(s->bus_time_s, bus::seconds(t0) + 2.5, 1e-9);
+  EXPECT_FALSE(s->time) << "no UTC fallback was given";
+  ft.stop();
 }
 
 TEST(Logger, PrefixesTheSyslogPriorityAndFiltersByLevel) {

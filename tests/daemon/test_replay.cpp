@@ -124,6 +124,10 @@ TEST(Replay, RefusedLinesAreCountedByFileAndReasonNamedAndLeaveTheSessionTimeAlo
   ASSERT_EQ(r.rejected_lines.size(), 1u);
   EXPECT_TRUE(r.rejected_lines[0].starts_with("can.log:")) << r.rejected_lines[0];
   EXPECT_NEAR(r.session_s, 599.752, 1e-6);  // from the accepted lines only
+  // Every timestamped line read is counted in its file's findings too (refused ones included).
+  EXPECT_EQ(can.lines, r.can_lines);
+  EXPECT_EQ(nmea.lines, r.nmea_lines);
+  EXPECT_EQ(can.lines, 2u * 600 * 4 + 7);
   std::filesystem::remove_all(dir);
 }
 
