@@ -132,16 +132,7 @@ class Plansd {
   // Signals and waits for the exit (status; -1 if killed by a signal or timed out).
   int stop(int sig = SIGTERM, std::chrono::seconds timeout = std::chrono::seconds(20)) {
     ::kill(pid_, sig);
-    const auto end = std::chrono::steady_clock::now() + timeout;
-    int st = 0;
-    while (::waitpid(pid_, &st, WNOHANG) == 0) {
-      if (std::chrono::steady_clock::now() > end) return -1;
-      read_available();
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-    pid_ = -1;
-    read_available();
-    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+    return wait_exit(timeout);
   }
   // Waits for it to exit by itself (status; -1 if killed by a signal or still running at the timeout).
   int wait_exit(std::chrono::seconds timeout = std::chrono::seconds(20)) {

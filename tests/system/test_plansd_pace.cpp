@@ -3,7 +3,6 @@
 // stored track is the fast replay's, refusals show in /health, and plansd ends by itself (or holds).
 #include <cmath>
 #include <map>
-#include <sstream>
 
 #include "tests/system/plansd_process.hpp"
 
@@ -35,19 +34,14 @@ struct Session {
 struct Point {
   double lat, lon;
 };
-// plansctl track --db FILE --csv: time → position.
+// plansctl track --db FILE --json: time → position.
 std::map<std::string, Point> stored_track(const std::filesystem::path& db) {
-  const auto r = run({PLANSCTL, "track", "--db", db.string(), "--csv", "--limit", "10000"});
+  const auto r = run({PLANSCTL, "track", "--db", db.string(), "--json", "--limit", "10000"});
   EXPECT_EQ(r.status, 0) << r.output;
   std::map<std::string, Point> points;
-  std::istringstream in(r.output);
-  std::string line;
-  std::getline(in, line);  // header
-  while (std::getline(in, line)) {
-    std::vector<std::string> f;
-    std::stringstream s(line);
-    for (std::string x; std::getline(s, x, ',');) f.push_back(x);
-    if (f.size() >= 3) points[f[0]] = {std::stod(f[1]), std::stod(f[2])};
+  const auto page = nlohmann::json::parse(r.output);
+  for (const auto& p : page["points"]) {
+    points[p["time"].get<std::string>()] = {p["lat_deg"].get<double>(), p["lon_deg"].get<double>()};
   }
   return points;
 }
