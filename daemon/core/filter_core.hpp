@@ -145,6 +145,7 @@ class FilterCore {
   void set_external(bus::External e) { external_ = std::move(e); }
   // Live only: UTC = bus time + offset until the receiver gives UTC (the system clock's idea).
   void set_utc_fallback(std::chrono::microseconds utc_minus_bus) { utc_fallback_ = utc_minus_bus; }
+  void clear_utc_fallback() { utc_fallback_.reset(); }
 
   // Operator commands, on the filter thread (FilterThread::call). Each says what it did as an event
   // (detail "operator: ..."), to the event sink; a fix goes to the fix sink. A refused command

@@ -132,6 +132,10 @@ class Plansd {
   // Signals and waits for the exit (status; -1 if killed by a signal or timed out).
   int stop(int sig = SIGTERM, std::chrono::seconds timeout = std::chrono::seconds(20)) {
     ::kill(pid_, sig);
+    return wait_exit(timeout);
+  }
+  // Waits for it to exit by itself (status; -1 if killed by a signal or still running at the timeout).
+  int wait_exit(std::chrono::seconds timeout = std::chrono::seconds(20)) {
     const auto end = std::chrono::steady_clock::now() + timeout;
     int st = 0;
     while (::waitpid(pid_, &st, WNOHANG) == 0) {
