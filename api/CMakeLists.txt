@@ -1,8 +1,19 @@
 # The HTTP/JSON API of plansd (/api/v1/...) and the JSON form of the filter's snapshot. JSON and HTTP
 # live here, never in filter/ or bus/.
+# The OpenAPI document (GET /api/v1/openapi.json) is a source file, built into the library: a
+# change to it re-runs this configuration, which writes it into a raw string literal.
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/openapi.json)
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/openapi.json PLANS_OPENAPI_JSON)
+if(PLANS_OPENAPI_JSON MATCHES "\\)plans_openapi\"")
+  message(FATAL_ERROR "api/openapi.json contains the raw string's delimiter )plans_openapi\"")
+endif()
+configure_file(openapi.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/openapi.cpp @ONLY)
 add_library(plans_api STATIC
   auth.cpp
   endpoints.cpp
+  export.cpp
+  export_endpoints.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/openapi.cpp
   http_server.cpp
   json.cpp
   metrics.cpp

@@ -7,6 +7,7 @@
 #include <variant>
 #include <string_view>
 
+#include "api/openapi.hpp"
 #include "api/time.hpp"
 
 namespace plans::api {
@@ -21,16 +22,11 @@ constexpr std::string_view kFixes = "/api/v1/fixes";
 constexpr std::string_view kEvents = "/api/v1/events";
 constexpr std::string_view kStream = "/api/v1/stream";  // answered by the server itself (api/stream.hpp)
 constexpr std::string_view kMetrics = "/metrics";     // answered by the server itself (api/metrics.hpp)
-constexpr std::array<std::string_view, 8> kPaths{kPosition, kState, kHealth, kTrack,
-                                                 kFixes,    kEvents, kStream, kMetrics};
+constexpr std::string_view kOpenApi = "/api/v1/openapi.json";  // api/openapi.json, built in
+constexpr std::array<std::string_view, 9> kPaths{kPosition, kState,  kHealth,  kTrack,  kFixes,
+                                                 kEvents,   kStream, kMetrics, kOpenApi};
 
 ApiReply error(int status, std::string_view message) { return {status, error_json(message), {}}; }
-
-struct TrackQuery {
-  std::optional<bus::UtcTime> since, until;
-  int limit = kDefaultTrackLimit;
-  bool smoothed = false;
-};
 
 std::optional<int> parse_int(std::string_view text) {
   int v = 0;
@@ -41,15 +37,17 @@ std::optional<int> parse_int(std::string_view text) {
   return v;
 }
 
-// The query of /track, or the 400 that says which parameter is wrong.
-std::variant<TrackQuery, ApiReply> parse_track_query(const ApiRequest& request) {
+}  // namespace
+
+std::variant<TrackQuery, ApiReply> parse_track_query(const ApiRequest& request, bool with_limit) {
   TrackQuery q;
   bool seen_since = false, seen_until = false, seen_limit = false, seen_smoothed = false;
   for (const auto& [key, value] : request.params) {
     bool* seen = key == "since" ? &seen_since : key == "until" ? &seen_until
-                 : key == "limit" ? &seen_limit : key == "smoothed" ? &seen_smoothed : nullptr;
+                 : key == "limit" && with_limit ? &seen_limit : key == "smoothed" ? &seen_smoothed : nullptr;
     if (!seen) {
-      return error(400, "unknown parameter '" + key + "' (expected since, until, limit or smoothed)");
+      return error(400, "unknown parameter '" + key + "' (expected since, until, " +
+                            (with_limit ? "limit or smoothed)" : "or smoothed)"));
     }
     if (*seen) return error(400, "parameter '" + key + "' given more than once");
     *seen = true;
@@ -83,6 +81,8 @@ std::variant<TrackQuery, ApiReply> parse_track_query(const ApiRequest& request) 
   return q;
 }
 
+namespace {
+
 ApiReply track_reply(const ApiRequest& request, const TrackSource* track) {
   auto parsed = parse_track_query(request);
   if (auto* bad = std::get_if<ApiReply>(&parsed)) return std::move(*bad);
@@ -112,6 +112,8 @@ ApiReply records_reply(const ApiRequest& request, const RecordSource* records) {
 
 }  // namespace
 
+std::vector<std::string> api_paths() { return {kPaths.begin(), kPaths.end()}; }
+
 bool is_api_path(const std::string& path) {
   for (const auto p : kPaths) {
     if (path == p) return true;
@@ -123,7 +125,8 @@ ApiReply route(const ApiRequest& request, const bus::SnapshotPublisher& publishe
                const TrackSource* track, const RecordSource* records) {
   if (!is_api_path(request.path)) {
     return error(404, "no such endpoint: " + request.path +
-                          " (the API serves /api/v1/position, /state, /health, /track, /fixes and /events)");
+                          " (the API serves /api/v1/position, /state, /health, /track, /fixes, /events and "
+                          "more: GET /api/v1/openapi.json lists every endpoint)");
   }
   if (request.method != "GET" && request.method != "HEAD") {
     ApiReply r = error(405, "method " + request.method + " is not allowed on " + request.path +
@@ -131,6 +134,7 @@ ApiReply route(const ApiRequest& request, const bus::SnapshotPublisher& publishe
     r.allow = "GET, HEAD";
     return r;
   }
+  if (request.path == kOpenApi) return ApiReply::text(std::string(openapi_document()), "application/json");
   if (request.path == kTrack) return track_reply(request, track);
   if (request.path == kFixes || request.path == kEvents) return records_reply(request, records);
 

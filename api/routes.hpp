@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 #include <utility>
+#include <variant>
 #include <vector>
 
 #include "api/json.hpp"
@@ -55,6 +56,18 @@ struct ApiReply {
   std::string filename;
 };
 
+// The parameters of /track (and of /fixes, /events and the track exports): since and until (ISO
+// 8601 with a zone), limit (1..kMaxTrackLimit), smoothed (true or false).
+struct TrackQuery {
+  std::optional<bus::UtcTime> since, until;
+  int limit = kDefaultTrackLimit;
+  bool smoothed = false;
+};
+// The query, or the 400 reply naming the parameter that is wrong (unknown, repeated, malformed,
+// since after until). with_limit = false: `limit` is an unknown parameter (the exports read every
+// page themselves).
+std::variant<TrackQuery, ApiReply> parse_track_query(const ApiRequest& request, bool with_limit = true);
+
 // Answers one request from the latest snapshot (and the track source, which may be null when no
 // storage is configured). Never throws for anything a client can send: unknown path → 404, a known
 // path with another method than GET/HEAD → 405, bad /track parameters → 400 naming the parameter,
@@ -66,5 +79,7 @@ ApiReply route(const ApiRequest& request, const bus::SnapshotPublisher& publishe
 
 // True for the paths the API serves (whatever the method).
 bool is_api_path(const std::string& path);
+// Those paths, for the OpenAPI document's test (every one is documented).
+std::vector<std::string> api_paths();
 
 }  // namespace plans::api

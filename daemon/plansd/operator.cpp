@@ -3,8 +3,7 @@
 namespace plans::plansd {
 
 void add_operator_endpoints(api::ApiServer& server, OperatorContext& context) {
-  (void)server;
-  (void)context;
+  add_export_endpoints(server, context);
 }
 
 }  // namespace plans::plansd

@@ -27,4 +27,7 @@ struct OperatorContext {
 
 void add_operator_endpoints(api::ApiServer& server, OperatorContext& context);
 
+// The features' parts (one file each).
+void add_export_endpoints(api::ApiServer& server, OperatorContext& context);  // exports.cpp
+
 }  // namespace plans::plansd
