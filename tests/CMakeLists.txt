@@ -4,9 +4,14 @@ include(GoogleTest)
 # Test data that is not shipped with the product (NOAA test values, a second elevation grid).
 set(PLANS_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
 
-# One test program per test source file; every TEST becomes its own ctest entry.
+# Where the system tests log their exchanges with the API (tests/system/plansd_process.hpp,
+# log_exchange), one file per test program, for the OpenAPI check at the end (below).
+set(PLANS_API_LOG_DIR ${PROJECT_BINARY_DIR}/api-log)
+
+# One test program per test source file; every TEST becomes its own ctest entry. API_LOG: the
+# program's tests log their API traffic (PLANS_API_LOG) and the OpenAPI check runs after them.
 function(plans_add_tests dir)
-  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "API_LOG" "" "LIBS" ${ARGN})
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/test_*.cpp)
   foreach(src IN LISTS sources)
     get_filename_component(name ${src} NAME_WE)
@@ -19,8 +24,13 @@ function(plans_add_tests dir)
       PLANS_BINARY_DIR="${PROJECT_BINARY_DIR}"
       PLANS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     plans_warnings(${target})
+    set(api_log_properties)
+    if(ARG_API_LOG)
+      set(api_log_properties ENVIRONMENT_MODIFICATION "PLANS_API_LOG=set:${PLANS_API_LOG_DIR}/${target}.jsonl"
+                             FIXTURES_REQUIRED api_log)
+    endif()
     gtest_discover_tests(${target} TEST_PREFIX "${dir}." DISCOVERY_TIMEOUT 60
-                         PROPERTIES ENVIRONMENT "PLANS_DATA_DIR=${PLANS_DATA_BUILD_DIR}")
+                         PROPERTIES ENVIRONMENT "PLANS_DATA_DIR=${PLANS_DATA_BUILD_DIR}" ${api_log_properties})
   endforeach()
 endfunction()
 
@@ -43,7 +53,7 @@ endforeach()
 # System tests: plansd and plans-sim as processes, the real HTTP API.
 if(TARGET plansd)
   file(GLOB system_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/system/test_*.cpp)
-  plans_add_tests(system LIBS plans_daemon nlohmann_json::nlohmann_json PkgConfig::CPP_HTTPLIB util)
+  plans_add_tests(system API_LOG LIBS plans_daemon nlohmann_json::nlohmann_json PkgConfig::CPP_HTTPLIB util)
   foreach(src IN LISTS system_sources)
     get_filename_component(name ${src} NAME_WE)
     add_dependencies(system_${name} plansd plans-sim plansctl)
@@ -66,6 +76,25 @@ if(TARGET plansd)
     set_tests_properties(system.vcan.plansd PROPERTIES TIMEOUT 240 LABELS vcan SKIP_RETURN_CODE 77
                          ENVIRONMENT "PLANS_DATA_DIR=${PLANS_DATA_BUILD_DIR}")
   endif()
+endif()
+# The OpenAPI document (api/openapi.json): valid OpenAPI 3.1; the validator fails a wrong answer;
+# and, after the system tests (the fixture api_log: cleared first, checked last), every answer
+# they logged is one the document describes. Debian's python3 and python3-jsonschema, not whatever
+# python3 comes first on PATH.
+find_program(PLANS_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(PLANS_PYTHON3)
+  set(validate ${CMAKE_CURRENT_SOURCE_DIR}/openapi/validate_api_log.py)
+  add_test(NAME openapi.document COMMAND ${PLANS_PYTHON3} ${validate} --document ${PROJECT_SOURCE_DIR}/api/openapi.json
+                                        --check-document)
+  add_test(NAME openapi.validator COMMAND ${PLANS_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/openapi/test_validator.py)
+  set_tests_properties(openapi.validator PROPERTIES ENVIRONMENT "PLANS_OPENAPI=${PROJECT_SOURCE_DIR}/api/openapi.json")
+  add_test(NAME openapi.log.clear COMMAND ${CMAKE_COMMAND} -E rm -rf ${PLANS_API_LOG_DIR})
+  add_test(NAME openapi.log.make COMMAND ${CMAKE_COMMAND} -E make_directory ${PLANS_API_LOG_DIR})
+  set_tests_properties(openapi.log.make PROPERTIES DEPENDS openapi.log.clear)
+  set_tests_properties(openapi.log.clear openapi.log.make PROPERTIES FIXTURES_SETUP api_log)
+  add_test(NAME openapi.traffic COMMAND ${PLANS_PYTHON3} ${validate} --document ${PROJECT_SOURCE_DIR}/api/openapi.json
+                                       ${PLANS_API_LOG_DIR})
+  set_tests_properties(openapi.traffic PROPERTIES FIXTURES_CLEANUP api_log)
 endif()
 # Tests that need a kernel with vcan: run inside User-Mode Linux (tests/uml/run-in-uml).
 include(${CMAKE_CURRENT_SOURCE_DIR}/socketcan/vcan.cmake OPTIONAL)

@@ -15,6 +15,7 @@
 #include <httplib.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -156,12 +157,32 @@ class Plansd {
   std::string log_;
 };
 
+// Every exchange with the API, as one JSON line {"method", "path" (with the query), "status",
+// "content_type", "body"} appended to the file $PLANS_API_LOG names, when it is set: ctest sets it
+// for the system tests, and tests/openapi/validate_api_log.py checks every answer against the
+// OpenAPI document (api/openapi.json). One write(2) with O_APPEND a line, so that the tests of one
+// program running at once do not interleave their lines.
+inline void log_exchange(const std::string& method, const std::string& path, int status,
+                         const std::string& content_type, const std::string& body) {
+  const char* file = std::getenv("PLANS_API_LOG");
+  if (file == nullptr || *file == '\0' || status == 0) return;
+  const nlohmann::json line{{"method", method}, {"path", path}, {"status", status},
+                            {"content_type", content_type}, {"body", body}};
+  const std::string text = line.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+  const int fd = ::open(file, O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  if (fd < 0) throw std::runtime_error(std::string("cannot append to PLANS_API_LOG ") + file);
+  const ssize_t n = ::write(fd, text.data(), text.size());
+  ::close(fd);
+  if (n != static_cast<ssize_t>(text.size())) throw std::runtime_error(std::string("short write to ") + file);
+}
+
 // GET a JSON document from the API (nullopt when it does not answer 200).
 inline std::optional<nlohmann::json> get_json(int port, const std::string& path, int* status = nullptr) {
   httplib::Client c("127.0.0.1", port);
   c.set_connection_timeout(2, 0);
   c.set_read_timeout(5, 0);
   auto r = c.Get(path.c_str());
+  if (r) log_exchange("GET", path, r->status, r->get_header_value("Content-Type"), r->body);
   if (status) *status = r ? r->status : 0;
   if (!r || r->status != 200) return std::nullopt;
   return nlohmann::json::parse(r->body);
@@ -202,6 +223,7 @@ inline Reply request(int port, const std::string& method, const std::string& pat
                       : method == "PUT"    ? c.Put(path, h, body, content_type)
                                            : c.Post(path, h, body, content_type);
   if (!r) return {};
+  log_exchange(method, path, r->status, r->get_header_value("Content-Type"), r->body);
   return {r->status, r->body, r->get_header_value("Content-Type")};
 }
 inline Reply post_json(int port, const std::string& path, const nlohmann::json& body, const std::string& token) {

@@ -101,6 +101,7 @@ Reply get(int port, const std::string& target) {
   Reply out;
   const auto r = c.Get(target.c_str());
   if (!r) return out;
+  log_exchange("GET", target, r->status, r->get_header_value("Content-Type"), r->body);
   out.status = r->status;
   out.content_type = r->get_header_value("Content-Type");
   out.body = json::parse(r->body, nullptr, false);
@@ -299,6 +300,7 @@ TEST_F(PlansdTrack, BadParametersAreJsonErrorsThatNameTheParameter) {
   httplib::Client c("127.0.0.1", port_);
   const auto post = c.Post("/api/v1/track", "", "application/json");
   ASSERT_TRUE(post);
+  log_exchange("POST", "/api/v1/track", post->status, post->get_header_value("Content-Type"), post->body);
   EXPECT_EQ(post->status, 405);
   EXPECT_EQ(post->get_header_value("Allow"), "GET, HEAD");
   EXPECT_TRUE(json::parse(post->body, nullptr, false).contains("error")) << post->body;
