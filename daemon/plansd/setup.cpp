@@ -46,7 +46,7 @@ api::AuthConfig api_auth(const config::ApiConfig& api, daemon::Logger& log) {
     try {
       auth.token = api::read_token_file(api.token_file);
     } catch (const std::exception& e) {
-      why = e.what();
+      why = std::string("[api] token_file: ") + e.what();
     }
   }
   if (!auth.token && auth.reads_need_token) {

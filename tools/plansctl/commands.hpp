@@ -30,6 +30,10 @@ int run_calibration(std::span<const std::string> args, const cli::Io& io);
 // smooth (--db): the fixed-interval smoother over the stored record; exit 1 when the database cannot
 // be read or written or holds nothing to smooth.
 int run_smooth(std::span<const std::string> args, const cli::Io& io);
+// export geojson|gpx (--url): the stored track as GeoJSON or GPX from the API, to stdout or --out;
+// exit 1 when plansd cannot be reached, refuses (e.g. 413: too many points) or the file cannot be
+// written.
+int run_export(std::span<const std::string> args, const cli::Io& io);
 
 extern const char* const geomag_help;
 extern const char* const convert_help;
@@ -41,5 +45,6 @@ extern const char* const fixes_help;
 extern const char* const events_help;
 extern const char* const calibration_help;
 extern const char* const smooth_help;
+extern const char* const export_help;
 
 }  // namespace plans::plansctl
