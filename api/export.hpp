@@ -13,7 +13,8 @@
 
 namespace plans::api {
 
-// At most this many points in one export: 2 days of the 1 Hz track, some 35 MB of GPX. Past it the
+// At most this many points in one export: 2 days of the 1 Hz track, some 19 MB of GPX (110 bytes a
+// point) or 44 MB of GeoJSON (260 bytes). Past it the
 // export is refused (413) and the user narrows since/until: a whole year's track built in memory
 // would stall the daemon's API for everyone.
 inline constexpr std::size_t kMaxExportPoints = 172800;
