@@ -8,6 +8,7 @@ namespace plans::plansd {
 void add_operator_endpoints(api::ApiServer& server, OperatorContext& context) {
   add_waypoint_endpoints(server, context);
   add_command_endpoints(server, context);
+  add_export_endpoints(server, context);
 }
 
 }  // namespace plans::plansd

@@ -15,6 +15,7 @@ Client of a running plansd (--url URL, default http://127.0.0.1:8947):
   waypoint  add, list or rm the stored waypoints (writes need --token-file)
   route     set the route through waypoints
   steer     the heading to steer on the route's active leg
+  export    the stored track as a file: geojson or gpx (--since, --until, --smoothed, --out FILE)
 
 Offline tools (no daemon needed):
   geomag    magnetic field (declination, inclination, H, X, Y, Z, F and rates) from WMM2025 or IGRF-14
@@ -66,6 +67,7 @@ int main(int argc, char** argv) {
           {"fix", ctl::run_fix, ctl::fix_help},
           {"start", ctl::run_start, ctl::start_help},
           {"mode", ctl::run_mode, ctl::mode_help},
+          {"export", ctl::run_export, ctl::export_help},
       }};
   return plans::cli::run_main(program, argc, argv);
 }
