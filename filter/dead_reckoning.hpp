@@ -69,6 +69,7 @@ class DeadReckoner {
   void correct_heading(double heading_error_rad);         // x5: adjustment += x5
   void correct_scale(double speed_factor);                // x6: metres/pulse ×= (1 + x6)
   void set_heading_adjustment(double rad) { adjustment_rad_ = rad; }
+  void set_metres_per_pulse(double m) { metres_per_pulse_ = m; }  // a new calibration of the scale
   void set_position(const geodesy::Position& p) { position_ = p; }
 
  private:

@@ -68,6 +68,9 @@ void LateFixNavigator::apply(Navigator& nav, const Input& in) {
                  [&](const Time&) { nav.on_time(t); },
                  [&](const OdometerValid& v) { nav.set_odometer_valid(v.valid); },
                  [&](const DecimalYear& y) { nav.set_decimal_year(y.year); },
+                 [&](const MagneticDeviation& d) { nav.set_magnetic_deviation(d.deviation); },
+                 [&](const GyroMisalignment& g) { nav.set_gyro_misalignment(g.rad); },
+                 [&](const MetresPerPulse& m) { nav.set_metres_per_pulse(m.metres); },
              },
              in.kind);
 }
@@ -135,6 +138,15 @@ void LateFixNavigator::on_gnss_velocity(double t_s, double vn_mps, double ve_mps
 void LateFixNavigator::on_time(double t_s) { take(t_s, Time{}); }
 void LateFixNavigator::set_odometer_valid(bool valid) { take(last_t_s_, OdometerValid{valid}); }
 void LateFixNavigator::set_decimal_year(double year) { take(last_t_s_, DecimalYear{year}); }
+void LateFixNavigator::set_magnetic_deviation(const std::optional<calibration::MagneticDeviation>& deviation) {
+  take(last_t_s_, MagneticDeviation{deviation});
+}
+void LateFixNavigator::set_gyro_misalignment(double misalignment_rad) {
+  take(last_t_s_, GyroMisalignment{misalignment_rad});
+}
+void LateFixNavigator::set_metres_per_pulse(double metres_per_pulse) {
+  take(last_t_s_, MetresPerPulse{metres_per_pulse});
+}
 
 void LateFixNavigator::on_transit_fix(double t_s, double lat_rad, double lon_rad, double max_elevation_rad,
                                       transit::Direction direction, transit::Side side,

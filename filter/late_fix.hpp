@@ -60,6 +60,11 @@ class LateFixNavigator {
   void on_time(double t_s);
   void set_odometer_valid(bool valid);
   void set_decimal_year(double year);
+  // Calibrations applied while running (Navigator's setters), logged like inputs so that a late
+  // fix's replay from an older checkpoint applies them again at the moment they came.
+  void set_magnetic_deviation(const std::optional<calibration::MagneticDeviation>& deviation);
+  void set_gyro_misalignment(double misalignment_rad);
+  void set_metres_per_pulse(double metres_per_pulse);
 
   const Navigator& navigator() const { return nav_; }
   Solution solution() const { return nav_.solution(); }
@@ -94,8 +99,11 @@ class LateFixNavigator {
   struct Time {};
   struct OdometerValid { bool valid; };
   struct DecimalYear { double year; };
+  struct MagneticDeviation { std::optional<calibration::MagneticDeviation> deviation; };
+  struct GyroMisalignment { double rad; };
+  struct MetresPerPulse { double metres; };
   using Kind = std::variant<Gyro, Odometer, Magnetic, Baro, GnssDop, GnssSig, GnssVel, Transit, Time,
-                            OdometerValid, DecimalYear>;
+                            OdometerValid, DecimalYear, MagneticDeviation, GyroMisalignment, MetresPerPulse>;
   struct Input {
     double t_s;
     Kind kind;

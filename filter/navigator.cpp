@@ -251,6 +251,21 @@ void Navigator::on_gyro(double t_s, double heading_rad, GyroMode unit_mode, bool
   if (gyro_valid_) heard(Sensor::gyro, t_s);
 }
 
+void Navigator::set_magnetic_deviation(const std::optional<calibration::MagneticDeviation>& deviation) {
+  config_.magnetic_deviation = deviation;
+  prefilter_.reset();  // its batch so far was corrected with the old curve
+}
+
+void Navigator::set_gyro_misalignment(double misalignment_rad) {
+  gyro_heading_rad_ = wrap_two_pi(gyro_heading_rad_ + misalignment_rad - config_.gyro_misalignment_rad);
+  config_.gyro_misalignment_rad = misalignment_rad;
+}
+
+void Navigator::set_metres_per_pulse(double metres_per_pulse) {
+  config_.dr.metres_per_pulse = metres_per_pulse;
+  dr_.set_metres_per_pulse(metres_per_pulse);
+}
+
 DrStepResult Navigator::on_odometer(double t_s, const OdometerReading& reading,
                                     std::optional<double> pitch_rad) {
   if (!reading.fault) heard(Sensor::odometer, t_s);

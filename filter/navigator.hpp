@@ -234,6 +234,19 @@ class Navigator {
   // the sensors' staleness; the daemon calls it when the odometer falls silent.
   void on_time(double t_s);
 
+  // Calibrations applied while running (a calibration drive's result, daemon/core/calibration_drive):
+  // each replaces the configured one from the next input on, as NavigatorConfig describes them.
+  // The deviation curve corrects every later magnetic heading (none: raw + declination).
+  void set_magnetic_deviation(const std::optional<calibration::MagneticDeviation>& deviation);
+  // μ = true − gyro heading (rad, +cw); the gyro heading held since the last reading moves with it.
+  void set_gyro_misalignment(double misalignment_rad);
+  // The odometer's calibrated scale (m/pulse, > 0): it replaces the scale the DR runs with, and the
+  // corrections x̂6 folded into the old one so far, which were estimating the same error.
+  void set_metres_per_pulse(double metres_per_pulse);
+  const NavigatorConfig& config() const { return config_; }
+  // The latest gyro heading as the DR uses it: the gyro's output + μ (rad, [0, 2π)).
+  double gyro_heading_rad() const { return gyro_heading_rad_; }
+
   Solution solution() const;
   // The velocity and height fed to the receiver (closed loop): the filter's estimates.
   struct Aiding {

@@ -314,6 +314,53 @@ std::string session_toml(const Scenario& scenario, const SensorModel& sensors, c
   return t;
 }
 
+namespace {
+// One whole file of the session beside the logs; throws std::runtime_error naming it.
+void write_text(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream f(path, std::ios::binary | std::ios::trunc);
+  if (!f) throw std::runtime_error("cannot write '" + path.string() + "': " + std::strerror(errno));
+  f << text;
+  f.close();
+  if (!f) throw std::runtime_error("cannot write '" + path.string() + "': write failed");
+}
+}  // namespace
+
+std::string calibration_truth_json(const Scenario& scenario, const SensorModel& sensors, const Environment& env) {
+  if (!scenario.calibration) throw std::invalid_argument("scenario " + scenario.name + " is not a calibration session");
+  const auto& c = *scenario.calibration;
+  const double height_km = start_height_m(scenario, sensors, env) / 1000.0;
+  const double d_deg = env.model.evaluate(scenario.lat_deg, scenario.lon_deg, height_km, scenario.decimal_year).declination_deg;
+  // d(θ) = m4 + hard·sin(θ − D + φh) + soft·sin(2θ − 2D + φs): a·sin(x + α) = a·cos α·sin x + a·sin α·cos x.
+  const double alpha = (c.hard_iron_phase_deg - d_deg) * deg, beta = (c.soft_iron_phase_deg - 2 * d_deg) * deg;
+  const double mpp = filter_config(scenario, sensors).dr.metres_per_pulse;
+  const auto epoch = session_epoch(scenario.decimal_year);
+  auto utc = [&](double t_s) { return nmea::iso8601(static_cast<double>(epoch.time_since_epoch().count()) + t_s, 3); };
+  auto num = [](double v) { return fixed(v, 9); };
+  std::string j = "{\n";
+  j += "  \"scenario\": \"" + scenario.name + "\",\n";
+  j += "  \"site\": {\"lat_deg\": " + num(scenario.lat_deg) + ", \"lon_deg\": " + num(scenario.lon_deg) +
+       ", \"declination_deg\": " + num(d_deg) + ", \"magnetic_model\": \"" + scenario.magnetic_model +
+       "\", \"decimal_year\": " + num(scenario.decimal_year) + "},\n";
+  j += "  \"flux_valve\": {\"hard_iron_deg\": " + num(c.hard_iron_deg) + ", \"hard_iron_phase_deg\": " +
+       num(c.hard_iron_phase_deg) + ", \"soft_iron_deg\": " + num(c.soft_iron_deg) + ", \"soft_iron_phase_deg\": " +
+       num(c.soft_iron_phase_deg) + ", \"misalignment_deg\": " + num(c.flux_misalignment_deg) +
+       ", \"model\": \"raw = tm + hard sin(tm + hard_phase) + soft sin(2 tm + soft_phase) + misalignment, "
+       "tm = true - declination\"},\n";
+  j += "  \"deviation_deg\": {\"c0\": " + num(c.flux_misalignment_deg) + ", \"a1\": " +
+       num(c.hard_iron_deg * std::cos(alpha)) + ", \"b1\": " + num(c.hard_iron_deg * std::sin(alpha)) +
+       ", \"a2\": " + num(c.soft_iron_deg * std::cos(beta)) + ", \"b2\": " + num(c.soft_iron_deg * std::sin(beta)) +
+       ", \"site_declination_deg\": " + num(d_deg) + "},\n";
+  j += "  \"gyro_misalignment_deg\": " + num(c.gyro_misalignment_deg) + ",\n";
+  j += "  \"odometer\": {\"scale_error\": " + num(c.odometer_scale_error) + ", \"nominal_metres_per_pulse\": " +
+       num(mpp) + ", \"true_metres_per_pulse\": " + num(mpp / (1.0 + c.odometer_scale_error)) + "},\n";
+  j += "  \"survey\": {\"start_s\": " + num(c.survey_start_s) + ", \"end_s\": " + num(c.survey_end_s) +
+       ", \"start_utc\": \"" + utc(c.survey_start_s) + "\", \"end_utc\": \"" + utc(c.survey_end_s) + "\"},\n";
+  j += "  \"swing\": {\"start_s\": " + num(c.swing_start_s) + ", \"end_s\": " + num(c.swing_end_s) +
+       ", \"start_utc\": \"" + utc(c.swing_start_s) + "\", \"end_utc\": \"" + utc(c.swing_end_s) + "\"}\n";
+  j += "}\n";
+  return j;
+}
+
 RecordResult record_session(const Scenario& scenario, const SensorModel& sensors, const Environment& env,
                             const RecordOptions& options) {
   std::error_code ec;
@@ -330,13 +377,13 @@ RecordResult record_session(const Scenario& scenario, const SensorModel& sensors
 
   const std::string toml =
       session_toml(scenario, sensors, {options.seed, options.hours, start_height_m(scenario, sensors, env)});
-  const auto path = options.dir / "session.toml";
-  std::ofstream f(path, std::ios::binary | std::ios::trunc);
-  if (!f) throw std::runtime_error("cannot write '" + path.string() + "': " + std::strerror(errno));
-  f << toml;
-  f.close();
-  if (!f) throw std::runtime_error("cannot write '" + path.string() + "': write failed");
+  write_text(options.dir / "session.toml", toml);
   result.counts.bytes += static_cast<long long>(toml.size());
+  if (scenario.calibration) {
+    const std::string truth = calibration_truth_json(scenario, sensors, env);
+    write_text(options.dir / "calibration_truth.json", truth);
+    result.counts.bytes += static_cast<long long>(truth.size());
+  }
   return result;
 }
 

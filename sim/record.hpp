@@ -7,6 +7,7 @@
 //                     receiver reports a Transit-type fix (its closest approach lies before that)
 //   DIR/truth.csv     the true trajectory, one row a second
 //   DIR/session.toml  what an operator would enter for this drive (start position, gyro mode, ...)
+//   DIR/calibration_truth.json  a calibration session only: the errors its calibrations should find
 //
 // Time: the session's UTC starts at the scenario's epoch (the day its decimal year falls on, at
 // 00:00:00 UTC) and the simulation's clock (seconds since the start of the run) is added to it. Both
@@ -101,6 +102,13 @@ std::string session_toml(const Scenario& scenario, const SensorModel& sensors, c
 // The start's height as an operator enters it: the elevation map at the scenario's start, the sea
 // floor read as the surface (as the filter reads it), 0 off the map. Metres above the geoid.
 double start_height_m(const Scenario& scenario, const SensorModel& sensors, const Environment& env);
+
+// The text of DIR/calibration_truth.json for a calibration session (Scenario::calibration): the
+// errors set, the deviation curve they make as the filter's five coefficients at the site (degrees,
+// calibration::MagneticDeviation's convention: d = raw + D − true, θ the true heading), the site's
+// declination from the scenario's model, the scale a perfect survey finds, and when the parts of the
+// drive happen (s since the start and UTC). Throws std::invalid_argument for a scenario without one.
+std::string calibration_truth_json(const Scenario& scenario, const SensorModel& sensors, const Environment& env);
 
 struct RecordOptions {
   std::filesystem::path dir;  // created if missing; its can.log, nmea.log, truth.csv and

@@ -33,6 +33,39 @@ Scenario paper(std::string name, bool pole, nav::GyroMode mode, ReportFigures fi
   return s;
 }
 
+// The calibration drives of an operator (docs/operations.md "Calibration drives"): at Ottawa, where
+// the report calibrated (§3.2.2), with today's field (WMM2025, D ≈ −13°). The vehicle stands at
+// the first surveyed point for a minute (the gyrocompass settled), drives 1.55 km straight NE at
+// 5 m/s to the second and stands there, then drives two slow full circles clockwise (3 m/s, 3°/s:
+// 120 s and 57 m radius each) and stops. The survey comes first so that the swing's reference, the
+// gyro, is already aligned: the deviation's constant term would otherwise take the gyro's
+// misalignment in. The errors are an uncalibrated installation's: hard iron 4°, soft iron 1.5°, the
+// flux valve 1.2° and the gyro 0.6° misaligned, the odometer reading 1.5 % long.
+Scenario calibration_session() {
+  Scenario s;
+  s.name = "calibration-drives";
+  s.summary = "45.4N 75.7W (Ottawa): 1.55 km straight (survey drive), then two slow full circles "
+              "(magnetic swing); uncalibrated errors set and written to calibration_truth.json; WMM2025 at 2026.5";
+  s.lat_deg = 45.4, s.lon_deg = -75.7, s.heading_deg = 30.0;
+  s.mode = nav::GyroMode::gyrocompass;
+  s.magnetic_model = "wmm2025";
+  s.decimal_year = 2026.5;
+  s.transit = false;
+  s.speed_points = {{0, 0}, {60, 0}, {70, 5}, {370, 5}, {380, 0}, {420, 0}, {430, 3}, {670, 3}, {680, 0}};
+  s.turn_rate_deg_per_s = 3.0;
+  // Full turns as targets 120° apart (a turn takes the shorter way): 40 s each at 3°/s.
+  for (int k = 1; k <= 6; ++k) s.turns.push_back({430.0 + 40.0 * (k - 1), s.heading_deg + 120.0 * k});
+  CalibrationTruth t;
+  t.hard_iron_deg = 4.0, t.hard_iron_phase_deg = 35.0;
+  t.soft_iron_deg = 1.5, t.soft_iron_phase_deg = -70.0;
+  t.flux_misalignment_deg = 1.2;
+  t.gyro_misalignment_deg = 0.6;
+  t.odometer_scale_error = 0.015;
+  t.survey_start_s = 60, t.survey_end_s = 380, t.swing_start_s = 430, t.swing_end_s = 670;
+  s.calibration = t;
+  return s;
+}
+
 }  // namespace
 
 std::vector<Scenario> all_scenarios() {
@@ -94,6 +127,7 @@ std::vector<Scenario> all_scenarios() {
     s.summary = "30N 100W heading NE at 10 m/s, gyrocompass, Transit only, IGRF at 1985.5 (Fig. 9's low latitude)";
     out.push_back(s);
   }
+  out.push_back(calibration_session());
   return out;
 }
 
@@ -106,6 +140,20 @@ std::optional<Scenario> find_scenario(std::string_view name) {
 
 SensorModel sensor_model(const Scenario& s) {
   SensorModel m;
+  if (s.calibration) {
+    const auto& c = *s.calibration;
+    m.flux.hard_iron_deg = c.hard_iron_deg;
+    m.flux.soft_iron_deg = c.soft_iron_deg;
+    m.flux.misalignment_deg = c.flux_misalignment_deg;
+    m.gyro.misalignment_sigma_deg = c.gyro_misalignment_deg;
+    m.odometer.bias_sigma = c.odometer_scale_error;
+    // What a quiet day and a settled gyrocompass leave over a quarter of an hour: 0.005° of
+    // gyrocompass error (instead of 1°/cos lat wandering over 12 h), no slowly varying odometer
+    // scale (the bias is the whole of it), 10 nT of field variation (0.03° at H = 19 000 nT).
+    m.gyro.gc_sigma_equator_deg = 0.005 * std::cos(s.lat_deg * geodesy::deg);
+    m.odometer.markov_sigma = 0;
+    m.flux.field_variation_nt = 10.0;
+  }
   if (s.gyrocompass_sigma_at_start_deg) {
     m.gyro.gc_sigma_equator_deg = *s.gyrocompass_sigma_at_start_deg * std::cos(s.lat_deg * geodesy::deg);
   }
@@ -113,6 +161,17 @@ SensorModel sensor_model(const Scenario& s) {
 }
 
 double speed_at(const Scenario& s, double t_s) {
+  if (!s.speed_points.empty()) {
+    const auto& p = s.speed_points;
+    if (t_s <= p.front().at_s) return p.front().speed_mps;
+    for (std::size_t i = 1; i < p.size(); ++i) {
+      if (t_s <= p[i].at_s) {
+        const double u = (t_s - p[i - 1].at_s) / (p[i].at_s - p[i - 1].at_s);
+        return p[i - 1].speed_mps + u * (p[i].speed_mps - p[i - 1].speed_mps);
+      }
+    }
+    return p.back().speed_mps;
+  }
   if (s.profile == SpeedProfile::constant) return s.speed_mps;
   constexpr double ramp = 2 * 3600.0, cycle = 8 * 3600.0;
   const double u = std::fmod(std::max(t_s, 0.0), cycle);

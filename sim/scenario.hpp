@@ -24,6 +24,32 @@ struct Turn {
   double heading_deg = 0;
 };
 
+// A speed profile as points (time s, speed m/s), straight lines between them, the last speed held after
+// the last point; used instead of `profile` when not empty.
+struct SpeedPoint {
+  double at_s = 0;
+  double speed_mps = 0;
+};
+
+// A calibration session's sensor errors, set instead of drawn, so that a test can compare what the
+// calibration drives recover with the truth (written to DIR/calibration_truth.json by `record`).
+// With it sensor_model() switches the slowly varying errors the calibrations cannot tell from the
+// constant ones (the gyrocompass's Markov error, the odometer's Markov scale, the field's hourly
+// variation) down to what a quiet day leaves: the truth is then the constants below.
+struct CalibrationTruth {
+  // Flux valve, report §3.2 (m3, m2, m4): raw magnetic heading = θm + hard·sin(θm + hard_phase)
+  // + soft·sin(2θm + soft_phase) + misalignment + noise, θm the true magnetic heading (true − D).
+  double hard_iron_deg = 0, hard_iron_phase_deg = 0;
+  double soft_iron_deg = 0, soft_iron_phase_deg = 0;
+  double flux_misalignment_deg = 0;
+  double gyro_misalignment_deg = 0;  // μ = true − gyro heading, +cw (report §3.1.1 t1)
+  double odometer_scale_error = 0;   // e: the odometer reads true distance × (1 + e)
+  // When the drive's parts happen, s since the start: the vehicle stands at the first surveyed
+  // point until survey_start_s and at the second from survey_end_s until swing_start_s; it circles
+  // from swing_start_s to swing_end_s.
+  double survey_start_s = 0, survey_end_s = 0, swing_start_s = 0, swing_end_s = 0;
+};
+
 // GNSS is available during [start_s + k·period_s, start_s + k·period_s + available_s); outside it
 // is jammed. A fix every interval_s while available.
 struct GnssWindows {
@@ -58,6 +84,8 @@ struct Scenario {
   std::optional<GnssWindows> gnss;
   double metres_per_pulse = 0.2094;       // odometer pickoff: Masstech TRIO (report §3.1)
   std::optional<ReportFigures> report;    // the report's results, for the paper scenarios
+  std::vector<SpeedPoint> speed_points;   // when not empty, instead of profile/speed_mps
+  std::optional<CalibrationTruth> calibration;  // a calibration session: errors set, not drawn
 };
 
 // Every scenario plans-sim knows, the report's four first.

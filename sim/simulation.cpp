@@ -107,6 +107,16 @@ class Run {
     hard_phase_ = 2 * pi * n01_.uniform();
     soft_phase_ = 2 * pi * n01_.uniform();
     flux_misalignment_rad_ = m.flux.misalignment_deg * deg * n01_();
+    if (s.calibration) {
+      // A calibration session: the constant errors are the scenario's, not drawn (the draws above
+      // still happen, so the other processes get the numbers they always had).
+      const auto& c = *s.calibration;
+      misalignment_rad_ = c.gyro_misalignment_deg * deg;
+      odo_bias_ = c.odometer_scale_error;
+      hard_phase_ = c.hard_iron_phase_deg * deg;
+      soft_phase_ = c.soft_iron_phase_deg * deg;
+      flux_misalignment_rad_ = c.flux_misalignment_deg * deg;
+    }
     weather_.tau_s = m.height.weather_tau_s;
     weather_.x = m.height.weather_sigma_pa * n01_();
     // The navigator starts from a position with the filter's initial error.

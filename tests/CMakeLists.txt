@@ -33,6 +33,8 @@ if(CMAKE_BUILD_TYPE STREQUAL "Sanitize")
 endif()
 plans_add_tests(bus LIBS plans_bus)
 plans_add_tests(daemon LIBS plans_daemon)
+# The calibration drives over a session the simulator records (and its truth file, read as JSON).
+target_link_libraries(daemon_test_calibration_session PRIVATE plans_sim nlohmann_json::nlohmann_json)
 plans_add_tests(storage LIBS plans_storage)
 # Bridge and edge tests: one folder per library, present once the library is.
 foreach(sub io nmea can socketcan serial config api cli)

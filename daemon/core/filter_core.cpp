@@ -149,6 +149,21 @@ void FilterCore::take(const bus::Measurement& m) {
   emit(m.time);
 }
 
+void FilterCore::apply_magnetic_deviation(const calibration::MagneticDeviation& deviation) {
+  config_.filter.magnetic_deviation = deviation;
+  if (nav_) nav_->set_magnetic_deviation(deviation);
+}
+
+void FilterCore::apply_gyro_misalignment(double misalignment_rad) {
+  config_.filter.gyro_misalignment_rad = misalignment_rad;
+  if (nav_) nav_->set_gyro_misalignment(misalignment_rad);
+}
+
+void FilterCore::apply_metres_per_pulse(double metres_per_pulse) {
+  config_.filter.dr.metres_per_pulse = metres_per_pulse;
+  if (nav_) nav_->set_metres_per_pulse(metres_per_pulse);
+}
+
 void FilterCore::drain_steps() {
   if (!nav_) return;
   auto steps = nav_->take_steps();
@@ -242,14 +257,24 @@ void FilterCore::dispatch(double t_s, const bus::Payload& p) {
                 t_s - bus::seconds(*attitude_time_) <= kAttitudeMaxAge_s) {
               pitch = attitude_->pitch_rad;
             }
-            nav_->on_odometer(t_s, o.reading, pitch);
+            const auto step = nav_->on_odometer(t_s, o.reading, pitch);
             last_advance_s_ = t_s;
+            const auto& n = nav_->navigator();
+            drive_.on_odometer(step, config_.filter.dr.metres_per_pulse, n.dead_reckoner().metres_per_pulse(),
+                               n.gyro_heading_rad());
           },
           [&](const bus::GyroSample& g) {
-            if (nav_) nav_->on_gyro(t_s, g.heading_rad, g.mode, g.fault);
+            if (!nav_) return;
+            nav_->on_gyro(t_s, g.heading_rad, g.mode, g.fault);
+            if (!g.fault && g.mode != nav::GyroMode::off) {
+              const auto& n = nav_->navigator();
+              drive_.on_gyro(t_s, n.dead_reckoner().dr_heading_rad(n.gyro_heading_rad()));
+            }
           },
           [&](const bus::MagneticHeadingSample& h) {
-            if (nav_ && !h.fault) nav_->on_magnetic_heading(t_s, h.magnetic_heading_rad);
+            if (!nav_ || h.fault) return;
+            nav_->on_magnetic_heading(t_s, h.magnetic_heading_rad);
+            drive_.on_flux(t_s, h.magnetic_heading_rad);
           },
           [&](const bus::MagneticFieldSample& b) {
             if (!nav_ || b.fault || !attitude_ || attitude_->fault || !attitude_time_ ||

@@ -14,6 +14,7 @@
 
 #include "bus/measurement.hpp"
 #include "bus/snapshot.hpp"
+#include "daemon/core/calibration_drive.hpp"
 #include "filter/late_fix.hpp"
 
 namespace plans::daemon {
@@ -110,6 +111,16 @@ class FilterCore {
   const nav::LateFixNavigator* navigator() const { return nav_ ? &*nav_ : nullptr; }
   std::optional<bus::BusTime> now() const { return now_; }
 
+  // Calibration drives (daemon/core/calibration_drive.hpp): the procedure the dispatch feeds, and the
+  // calibrations applied to the running filter at once and to the configuration a later start uses.
+  CalibrationDrive& calibration_drive() { return drive_; }
+  const geomag::MagneticModel* magnetic_model() const { return model_; }
+  const nav::NavigatorConfig& filter_config() const { return config_.filter; }
+  std::optional<bus::UtcTime> utc_now() const { return now_ ? utc_at(*now_) : std::nullopt; }
+  void apply_magnetic_deviation(const calibration::MagneticDeviation& deviation);
+  void apply_gyro_misalignment(double misalignment_rad);
+  void apply_metres_per_pulse(double metres_per_pulse);
+
  private:
   struct Health {
     std::uint64_t frames = 0, errors = 0;
@@ -161,6 +172,7 @@ class FilterCore {
   std::optional<bus::BusTime> last_fix_;
   long fixes_seen_ = 0;
   double last_publish_s_ = -1e18, last_track_s_ = -1e18, last_advance_s_ = 0;
+  CalibrationDrive drive_;
 };
 
 // The contract's track CSV: header and one line per point (time ISO 8601 UTC).

@@ -157,6 +157,7 @@ ReplayResult replay(const ReplayOptions& o) {
     for (const auto& m : ms) {
       core.take(m);
       ++result.measurements;
+      if (o.after_take) o.after_take(core);
     }
     ms.clear();
   };

@@ -30,6 +30,9 @@ struct ReplayOptions {
   FilterCore::FixSink on_fix;      // every fix's outcome
   FilterCore::EventSink on_event;  // mode changes, DG resets, sensor faults and recoveries
   FilterCore::StepSink on_step;    // the smoother's record
+  // After each measurement the core took, with the core: what an operator does at a moment of the
+  // session (a calibration drive's start and stop in tests), on the filter's own thread as live.
+  std::function<void(FilterCore&)> after_take;
 };
 
 // What a replay refused or saw rejected in one log file, by reason.

@@ -58,6 +58,7 @@ int run_accuracy(std::span<const std::string> args, std::ostream& out) {
 
   std::vector<ScenarioResult> results;
   for (const auto& s : all_scenarios()) {
+    if (s.calibration) continue;  // a quarter-hour calibration session, not a day's navigation
     const auto env = Environment::load(s);
     results.push_back({s, mc, monte_carlo(s, sensor_model(s), env, mc)});
     print_summary_table(out, s, mc, results.back().result);
