@@ -26,5 +26,7 @@ struct OperatorContext {
 };
 
 void add_operator_endpoints(api::ApiServer& server, OperatorContext& context);
+// POST /api/v1/calibration/magnetic and /survey: the calibration drives (calibration_drives.cpp).
+void add_calibration_drive_endpoints(api::ApiServer& server, OperatorContext& context);
 
 }  // namespace plans::plansd

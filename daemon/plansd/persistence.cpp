@@ -234,8 +234,24 @@ void Persistence::state(const nav::NavigatorState& s, std::optional<bus::UtcTime
   r.vehicle_id = vehicle_;
   r.config_fingerprint = fingerprint_;
   r.state = s;
-  r.calibration = in_use_;
+  r.calibration = calibrations();
   writer_->push(std::move(r));
+}
+
+std::vector<storage::CalibrationRow> Persistence::calibrations() const {
+  const std::lock_guard lock(in_use_mutex_);
+  return in_use_;
+}
+
+void Persistence::calibrated(const storage::CalibrationRow& row, const std::string& detail) {
+  storage::check(row);
+  writer_->push(row);
+  {
+    const std::lock_guard lock(in_use_mutex_);
+    std::erase_if(in_use_, [&](const storage::CalibrationRow& c) { return c.kind == row.kind; });
+    in_use_.push_back(row);
+  }
+  record(row.obtained, storage::EventKind::calibration, "made: " + detail);
 }
 
 Journal journal(Persistence* storage, daemon::Logger& log) {

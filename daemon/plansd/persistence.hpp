@@ -44,7 +44,11 @@ class Persistence : public api::TrackSource {
   // The daemon starting or stopping (a restart event), with why.
   void restart(const std::string& detail);
   // The calibrations the filter was given at start (the latest of each kind in the database).
-  const std::vector<storage::CalibrationRow>& calibrations() const { return in_use_; }
+  // The calibrations in use: those given at start, each replaced by a calibration made since.
+  std::vector<storage::CalibrationRow> calibrations() const;
+  // A calibration made while running (a calibration drive): stored, an event recorded ("made: " +
+  // detail), and in use from now on (the snapshots say so; it replaces the one of its kind).
+  void calibrated(const storage::CalibrationRow& row, const std::string& detail);
   // For the filter's health: the writer's state as (health, problems, "ok" or the fault). A new file
   // started because the old one was removed is logged once and shown for a minute.
   std::tuple<bus::Health, std::vector<std::string>, std::string> health(daemon::Logger& log);
@@ -59,6 +63,7 @@ class Persistence : public api::TrackSource {
   std::filesystem::path path_;
   records::StoredRecords records_{path_};
   std::string vehicle_, fingerprint_;
+  mutable std::mutex in_use_mutex_;  // calibrated() and state() on the filter thread, readers anywhere
   std::vector<storage::CalibrationRow> in_use_;
   static constexpr std::int64_t kNoTrack = std::numeric_limits<std::int64_t>::min();
   std::atomic<std::int64_t> newest_track_us_{kNoTrack};  // UTC µs of the newest track row pushed

@@ -30,6 +30,9 @@ int run_calibration(std::span<const std::string> args, const cli::Io& io);
 // smooth (--db): the fixed-interval smoother over the stored record; exit 1 when the database cannot
 // be read or written or holds nothing to smooth.
 int run_smooth(std::span<const std::string> args, const cli::Io& io);
+// calibrate magnetic|survey start|stop|cancel (--url, --token-file): the calibration drives on a
+// running plansd; exit 1 when it cannot be reached or refuses.
+int run_calibrate(std::span<const std::string> args, std::ostream& out);
 
 extern const char* const geomag_help;
 extern const char* const convert_help;
@@ -41,5 +44,6 @@ extern const char* const fixes_help;
 extern const char* const events_help;
 extern const char* const calibration_help;
 extern const char* const smooth_help;
+extern const char* const calibrate_help;
 
 }  // namespace plans::plansctl

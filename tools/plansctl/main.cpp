@@ -12,6 +12,8 @@ Client of a running plansd (--url URL, default http://127.0.0.1:8947):
   track     the stored 1 Hz track      } --since TIME --until TIME --limit N; or offline from a
   fixes     the stored fixes           } database file with --db FILE; as a table, --csv or
   events    the stored events          } --json
+  calibrate the calibration drives: 'magnetic start|stop|cancel' (the swing), 'survey start|stop
+            --lat --lon' (odometer scale, gyro misalignment); stored and applied by plansd
 
 Offline tools (no daemon needed):
   geomag    magnetic field (declination, inclination, H, X, Y, Z, F and rates) from WMM2025 or IGRF-14
@@ -52,6 +54,7 @@ int main(int argc, char** argv) {
           {"events", ctl::run_events, ctl::events_help},
           {"calibration", ctl::run_calibration, ctl::calibration_help},
           {"smooth", ctl::run_smooth, ctl::smooth_help},
+          {"calibrate", ctl::run_calibrate, ctl::calibrate_help},
       }};
   return plans::cli::run_main(program, argc, argv);
 }
