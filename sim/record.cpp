@@ -338,6 +338,7 @@ std::string calibration_truth_json(const Scenario& scenario, const SensorModel& 
   auto num = [](double v) { return fixed(v, 9); };
   std::string j = "{\n";
   j += "  \"scenario\": \"" + scenario.name + "\",\n";
+  j += "  \"session_epoch_unix_s\": " + std::to_string(epoch.time_since_epoch().count()) + ",\n";
   j += "  \"site\": {\"lat_deg\": " + num(scenario.lat_deg) + ", \"lon_deg\": " + num(scenario.lon_deg) +
        ", \"declination_deg\": " + num(d_deg) + ", \"magnetic_model\": \"" + scenario.magnetic_model +
        "\", \"decimal_year\": " + num(scenario.decimal_year) + "},\n";
