@@ -28,6 +28,7 @@ plans_add_tests(filter LIBS plans_filter)
 plans_add_tests(geodata LIBS plans_geodata GDAL::GDAL)  # the tests write rasters with GDAL
 plans_add_tests(sim LIBS plans_sim)
 add_dependencies(sim_test_record plans-sim)  # it runs the program
+target_link_libraries(sim_test_record_calibration PRIVATE nlohmann_json::nlohmann_json)  # reads the truth file
 if(CMAKE_BUILD_TYPE STREQUAL "Sanitize")
   target_compile_definitions(sim_test_report_bar PRIVATE PLANS_SANITIZE_BUILD=1)
 endif()

@@ -71,5 +71,32 @@ TEST(Scenarios, TheGyrocompassAt65NIsTheTablesAndNearThePoleTheTexts) {
   EXPECT_DOUBLE_EQ(pole.gyro.gc_sigma_equator_deg, 1.0);  // 1°/cos(74.7°) = 3.8°
 }
 
+TEST(Scenarios, TheCalibrationSessionStandsDrivesStraightAndCircles) {
+  const auto s = *find_scenario("calibration-drives");
+  ASSERT_TRUE(s.calibration);
+  const auto& c = *s.calibration;
+  EXPECT_DOUBLE_EQ(speed_at(s, 30), 0.0);               // at the first surveyed point
+  EXPECT_DOUBLE_EQ(speed_at(s, 65), 2.5);               // accelerating: straight lines between points
+  EXPECT_DOUBLE_EQ(speed_at(s, 200), 5.0);
+  EXPECT_DOUBLE_EQ(speed_at(s, c.survey_end_s + 10), 0.0);  // at the second
+  EXPECT_DOUBLE_EQ(speed_at(s, 500), 3.0);              // circling
+  EXPECT_DOUBLE_EQ(speed_at(s, 5000), 0.0);             // the last point's speed is held
+  // Two full turns at 3°/s: six targets 120° apart, 40 s each, from the swing's start.
+  ASSERT_EQ(s.turns.size(), 6u);
+  EXPECT_DOUBLE_EQ(s.turns.front().at_s, c.swing_start_s);
+  EXPECT_DOUBLE_EQ(s.turns.back().at_s + 40.0, c.swing_end_s);
+  EXPECT_DOUBLE_EQ(std::fmod(s.turns.back().heading_deg, 360.0), s.heading_deg);
+  // The sensors: the set errors, and the slowly varying ones switched down.
+  const auto m = sensor_model(s);
+  EXPECT_DOUBLE_EQ(m.flux.hard_iron_deg, c.hard_iron_deg);
+  EXPECT_DOUBLE_EQ(m.odometer.bias_sigma, c.odometer_scale_error);
+  EXPECT_DOUBLE_EQ(m.odometer.markov_sigma, 0.0);
+  EXPECT_LT(m.gyro.gc_sigma_equator_deg, 0.01);
+  EXPECT_LT(m.flux.field_variation_nt, 20.0);
+  // Every other scenario keeps the drawn errors.
+  EXPECT_FALSE(find_scenario("paper-gc-65n")->calibration);
+  EXPECT_TRUE(find_scenario("paper-gc-65n")->speed_points.empty());
+}
+
 }  // namespace
 }  // namespace plans::sim
