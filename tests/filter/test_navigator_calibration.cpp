@@ -28,6 +28,44 @@ TEST(NavigatorCalibration, GyroMisalignmentIsAddedToEveryGyroHeading) {
   EXPECT_LT(d.position_error_m(), 5.0);  // odometer pulse quantisation; 420 m uncalibrated
 }
 
+TEST(NavigatorCalibration, AMisalignmentAndAScaleSetWhileRunningApplyFromTheNextInputOn) {
+  // Uncalibrated for 10 minutes (the DR drifts), then the survey drive's results are applied: from
+  // then on the DR runs true, and the held gyro heading moves at once.
+  NavigatorConfig c;
+  Drive d(c, {65 * deg, -100 * deg, 0}, 45 * deg, 10.0, GyroMode::gyrocompass);
+  d.gyro_error_rad = 2.0 * deg;
+  d.run(600.0);
+  EXPECT_NEAR(d.heading_error_deg(), 2.0, 1e-6);
+  const double before = d.nav.gyro_heading_rad();
+  d.nav.set_gyro_misalignment(2.0 * deg);
+  EXPECT_NEAR(std::remainder(d.nav.gyro_heading_rad() - before, 2 * geodesy::pi) / deg, 2.0, 1e-9);
+  EXPECT_LT(std::abs(d.heading_error_deg()), 1e-6);
+  d.nav.set_metres_per_pulse(0.2);
+  EXPECT_DOUBLE_EQ(d.nav.dead_reckoner().metres_per_pulse(), 0.2);
+  EXPECT_DOUBLE_EQ(d.nav.config().dr.metres_per_pulse, 0.2);
+  EXPECT_DOUBLE_EQ(d.nav.config().gyro_misalignment_rad, 2.0 * deg);
+}
+
+TEST(NavigatorCalibration, ALateFixReplayKeepsACalibrationSetWhileRunning) {
+  // A calibration is an input of the late-fix log: a replay from a checkpoint before it applies it
+  // again, so a late Transit fix cannot undo a calibration made since its closest approach.
+  NavigatorConfig c;
+  LateFixNavigator n(c, {65 * deg, -100 * deg, 0}, 0.0, nullptr, nullptr);
+  for (int i = 1; i <= 400; ++i) n.on_gyro(i * 0.25, 45 * deg, GyroMode::gyrocompass);
+  n.set_gyro_misalignment(1.0 * deg);
+  n.set_metres_per_pulse(0.2);
+  calibration::MagneticDeviation dev;
+  dev.c0_rad = 0.5 * deg;
+  n.set_magnetic_deviation(dev);
+  for (int i = 401; i <= 480; ++i) n.on_gyro(i * 0.25, 45 * deg, GyroMode::gyrocompass);
+  n.on_transit_fix(50.0, 65 * deg, -100 * deg, 40 * deg, transit::Direction::northbound, transit::Side::east, 50.0);
+  EXPECT_EQ(n.replays(), 1);
+  EXPECT_DOUBLE_EQ(n.navigator().config().gyro_misalignment_rad, 1.0 * deg);
+  EXPECT_NEAR(n.navigator().gyro_heading_rad() / deg, 46.0, 1e-9);
+  EXPECT_DOUBLE_EQ(n.navigator().dead_reckoner().metres_per_pulse(), 0.2);
+  ASSERT_TRUE(n.navigator().config().magnetic_deviation);
+}
+
 geomag::MagneticModel wmm2025() {
   std::ifstream in(PLANS_SOURCE_DATA_DIR "/geomag/WMM2025.COF");
   return geomag::MagneticModel::from_wmm_cof(in, "WMM2025.COF");
