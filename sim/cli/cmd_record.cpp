@@ -24,6 +24,10 @@ sensors emitted as a session that 'plansd --replay DIR' reads:
                     fix when the receiver reports it
   DIR/truth.csv     time,lat_deg,lon_deg,height_m,heading_deg,speed_mps of the true drive, 1 Hz
   DIR/session.toml  what an operator would enter: gyro mode, magnetic model, start, odometer scale
+  DIR/calibration_truth.json  with --scenario calibration-drives only: the errors it set (flux-valve
+                    deviation as the filter's five coefficients at the site, gyro misalignment, odometer
+                    scale) and when its survey drive and magnetic swing happen, for checking the
+                    calibration drives (docs/operations.md "Calibration drives")
 Time: the scenario's epoch (00:00:00 UTC of its decimal year's day) plus the simulation's clock. The
 same scenario, seed and hours give byte-identical files.
   --scenario NAME  one of 'plans-sim scenarios'
