@@ -58,13 +58,15 @@ storage::UtcTime obtained_now(const daemon::FilterCore& core) {
   return std::chrono::floor<std::chrono::microseconds>(std::chrono::system_clock::now());
 }
 
+// The head of every stop's answer; the drive's own keys follow.
+Json stop_answer(bool accepted, const char* method) {
+  return Json{{"action", "stop"}, {"accepted", accepted}, {"method", method}};
+}
+
 Json magnetic_json(const daemon::MagneticDriveResult& r) {
   const auto& f = r.fit;
-  Json j;
-  j["action"] = "stop";
-  j["accepted"] = f.accepted();
+  Json j = stop_answer(f.accepted(), "swing");
   j["kind"] = "magnetic";
-  j["method"] = "swing";
   if (f.deviation) {
     const auto& d = *f.deviation;
     j["coefficients_deg"] = {{"c0", d.c0_rad / deg}, {"a1", d.a1_rad / deg}, {"b1", d.b1_rad / deg},
@@ -91,10 +93,7 @@ Json magnetic_json(const daemon::MagneticDriveResult& r) {
 
 Json survey_json(const daemon::SurveyDriveResult& r) {
   const auto& f = r.fit;
-  Json j;
-  j["action"] = "stop";
-  j["accepted"] = r.accepted();
-  j["method"] = "survey drive";
+  Json j = stop_answer(r.accepted(), "survey drive");
   if (f.correction) {
     j["scale_ratio"] = f.correction->scale_ratio;
     j["metres_per_pulse"] = {{"old", r.old_metres_per_pulse}, {"new", r.new_metres_per_pulse}};
