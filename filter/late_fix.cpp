@@ -72,6 +72,9 @@ void LateFixNavigator::apply(Navigator& nav, const Input& in) {
                  [&](const OperatorMode& m) { nav.set_operator_mode(m.mode); },
                  [&](const DgReset&) { nav.reset_dg(); },
                  [&](const Heading& h) { nav.set_heading(h.heading_rad, h.sigma_rad); },
+                 [&](const MagneticDeviation& d) { nav.set_magnetic_deviation(d.deviation); },
+                 [&](const GyroMisalignment& g) { nav.set_gyro_misalignment(g.rad); },
+                 [&](const MetresPerPulse& m) { nav.set_metres_per_pulse(m.metres); },
              },
              in.kind);
 }
@@ -164,6 +167,16 @@ bool LateFixNavigator::on_manual_fix(double t_s, double lat_rad, double lon_rad,
     fuse_at(t_s, Manual{lat_rad, lon_rad, sigma_m}, false);
   }
   return true;
+}
+
+void LateFixNavigator::set_magnetic_deviation(const std::optional<calibration::MagneticDeviation>& deviation) {
+  take(last_t_s_, MagneticDeviation{deviation});
+}
+void LateFixNavigator::set_gyro_misalignment(double misalignment_rad) {
+  take(last_t_s_, GyroMisalignment{misalignment_rad});
+}
+void LateFixNavigator::set_metres_per_pulse(double metres_per_pulse) {
+  take(last_t_s_, MetresPerPulse{metres_per_pulse});
 }
 
 void LateFixNavigator::on_transit_fix(double t_s, double lat_rad, double lon_rad, double max_elevation_rad,

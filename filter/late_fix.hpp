@@ -71,6 +71,11 @@ class LateFixNavigator {
   void set_operator_mode(std::optional<GyroMode> mode);
   bool reset_dg();
   void set_heading(double heading_rad, double sigma_rad);
+  // Calibrations applied while running (Navigator's setters), logged like inputs so that a late
+  // fix's replay from an older checkpoint applies them again at the moment they came.
+  void set_magnetic_deviation(const std::optional<calibration::MagneticDeviation>& deviation);
+  void set_gyro_misalignment(double misalignment_rad);
+  void set_metres_per_pulse(double metres_per_pulse);
 
   const Navigator& navigator() const { return nav_; }
   Solution solution() const { return nav_.solution(); }
@@ -109,8 +114,12 @@ class LateFixNavigator {
   struct OperatorMode { std::optional<GyroMode> mode; };
   struct DgReset {};
   struct Heading { double heading_rad, sigma_rad; };
+  struct MagneticDeviation { std::optional<calibration::MagneticDeviation> deviation; };
+  struct GyroMisalignment { double rad; };
+  struct MetresPerPulse { double metres; };
   using Kind = std::variant<Gyro, Odometer, Magnetic, Baro, GnssDop, GnssSig, GnssVel, Transit, Manual, Time,
-                            OdometerValid, DecimalYear, OperatorMode, DgReset, Heading>;
+                            OdometerValid, DecimalYear, OperatorMode, DgReset, Heading, MagneticDeviation,
+                            GyroMisalignment, MetresPerPulse>;
   struct Input {
     double t_s;
     Kind kind;

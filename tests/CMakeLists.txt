@@ -38,11 +38,14 @@ plans_add_tests(filter LIBS plans_filter)
 plans_add_tests(geodata LIBS plans_geodata GDAL::GDAL)  # the tests write rasters with GDAL
 plans_add_tests(sim LIBS plans_sim)
 add_dependencies(sim_test_record plans-sim)  # it runs the program
+target_link_libraries(sim_test_record_calibration PRIVATE nlohmann_json::nlohmann_json)  # reads the truth file
 if(CMAKE_BUILD_TYPE STREQUAL "Sanitize")
   target_compile_definitions(sim_test_report_bar PRIVATE PLANS_SANITIZE_BUILD=1)
 endif()
 plans_add_tests(bus LIBS plans_bus)
 plans_add_tests(daemon LIBS plans_daemon)
+# The calibration drives over a session the simulator records (and its truth file, read as JSON).
+target_link_libraries(daemon_test_calibration_session PRIVATE plans_sim nlohmann_json::nlohmann_json)
 plans_add_tests(storage LIBS plans_storage)
 # Bridge and edge tests: one folder per library, present once the library is.
 foreach(sub io nmea can socketcan serial config api cli)

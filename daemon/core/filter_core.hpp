@@ -15,6 +15,7 @@
 
 #include "bus/measurement.hpp"
 #include "bus/snapshot.hpp"
+#include "daemon/core/calibration_drive.hpp"
 #include "filter/late_fix.hpp"
 
 namespace plans::daemon {
@@ -174,6 +175,16 @@ class FilterCore {
   std::optional<bus::BusTime> now() const { return now_; }
   const CoreConfig& config() const { return config_; }
 
+  // Calibration drives (daemon/core/calibration_drive.hpp): the procedure the dispatch feeds, and the
+  // calibrations applied to the running filter at once and to the configuration a later start uses.
+  CalibrationDrive& calibration_drive() { return drive_; }
+  const geomag::MagneticModel* magnetic_model() const { return model_; }
+  const nav::NavigatorConfig& filter_config() const { return config_.filter; }
+  std::optional<bus::UtcTime> utc_now() const { return now_ ? utc_at(*now_) : std::nullopt; }
+  void apply_magnetic_deviation(const calibration::MagneticDeviation& deviation);
+  void apply_gyro_misalignment(double misalignment_rad);
+  void apply_metres_per_pulse(double metres_per_pulse);
+
  private:
   struct Health {
     std::uint64_t frames = 0, errors = 0;
@@ -235,6 +246,7 @@ class FilterCore {
   std::optional<bus::GyroSample> gyro_;
   std::optional<double> gyro_s_;
   double last_publish_s_ = -1e18, last_track_s_ = -1e18, last_advance_s_ = 0;
+  CalibrationDrive drive_;
 };
 
 // The contract's track CSV: header and one line per point (time ISO 8601 UTC).

@@ -202,6 +202,7 @@ ReplayResult replay(const ReplayOptions& o) {
     for (const auto& m : ms) {
       core.take(m);
       ++measurements;
+      if (o.after_take) o.after_take(core);
     }
     ms.clear();
   };

@@ -26,6 +26,8 @@ struct OperatorContext {
 };
 
 void add_operator_endpoints(api::ApiServer& server, OperatorContext& context);
+// POST /api/v1/calibration/magnetic and /survey: the calibration drives (calibration_drives.cpp).
+void add_calibration_drive_endpoints(api::ApiServer& server, OperatorContext& context);
 
 // The features' parts (one file each).
 void add_export_endpoints(api::ApiServer& server, OperatorContext& context);  // exports.cpp

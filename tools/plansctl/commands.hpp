@@ -48,6 +48,9 @@ int run_mode(std::span<const std::string> args, std::ostream& out);
 extern const char* const fix_help;
 extern const char* const start_help;
 extern const char* const mode_help;
+// calibrate magnetic|survey start|stop|cancel (--url, --token-file): the calibration drives on a
+// running plansd; exit 1 when it cannot be reached or refuses.
+int run_calibrate(std::span<const std::string> args, std::ostream& out);
 
 extern const char* const geomag_help;
 extern const char* const convert_help;
@@ -63,5 +66,6 @@ extern const char* const waypoint_help;
 extern const char* const route_help;
 extern const char* const steer_help;
 extern const char* const export_help;
+extern const char* const calibrate_help;
 
 }  // namespace plans::plansctl

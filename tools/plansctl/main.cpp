@@ -16,6 +16,8 @@ Client of a running plansd (--url URL, default http://127.0.0.1:8947):
   route     set the route through waypoints
   steer     the heading to steer on the route's active leg
   export    the stored track as a file: geojson or gpx (--since, --until, --smoothed, --out FILE)
+  calibrate the calibration drives: 'magnetic start|stop|cancel' (the swing), 'survey start|stop
+            --lat --lon' (odometer scale, gyro misalignment); stored and applied by plansd
 
 Offline tools (no daemon needed):
   geomag    magnetic field (declination, inclination, H, X, Y, Z, F and rates) from WMM2025 or IGRF-14
@@ -68,6 +70,7 @@ int main(int argc, char** argv) {
           {"start", ctl::run_start, ctl::start_help},
           {"mode", ctl::run_mode, ctl::mode_help},
           {"export", ctl::run_export, ctl::export_help},
+          {"calibrate", ctl::run_calibrate, ctl::calibrate_help},
       }};
   return plans::cli::run_main(program, argc, argv);
 }
