@@ -261,7 +261,6 @@ class Navigator {
   // The odometer's calibrated scale (m/pulse, > 0): it replaces the scale the DR runs with, and the
   // corrections x̂6 folded into the old one so far, which were estimating the same error.
   void set_metres_per_pulse(double metres_per_pulse);
-  const NavigatorConfig& config() const { return config_; }
   // The latest gyro heading as the DR uses it: the gyro's output + μ (rad, [0, 2π)).
   double gyro_heading_rad() const { return gyro_heading_rad_; }
 

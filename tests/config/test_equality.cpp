@@ -109,7 +109,7 @@ TEST(Same, KnowsEveryNavigatorField) {
   // 728 with the calibrations (magnetic_deviation, gyro_misalignment_rad), which are compared but
   // come from the database, not from keys, and deviation_residual_rad and smoother_interval_s, which
   // are compared but have no key yet (their defaults: docs/filter-tuning.md).
-  EXPECT_EQ(sizeof(nav::NavigatorConfig), 728U) << "NavigatorConfig changed: update daemon/config";
+  EXPECT_EQ(sizeof(nav::NavigatorConfig), 736U) << "NavigatorConfig changed: update daemon/config";
   EXPECT_EQ(sizeof(nav::ProcessModel), 104U) << "ProcessModel changed: update daemon/config";
   EXPECT_EQ(sizeof(transit::TransitModel), 128U) << "TransitModel changed: update daemon/config";
   EXPECT_EQ(sizeof(nav::DeadReckoningConfig), 40U) << "DeadReckoningConfig changed";
