@@ -30,8 +30,9 @@ bool exists(Database& db, std::int64_t id) {
 UnknownWaypoint::UnknownWaypoint(std::int64_t id)
     : std::invalid_argument("no waypoint " + std::to_string(id)), id_(id) {}
 
-WaypointStore::WaypointStore(std::filesystem::path path, std::chrono::milliseconds busy_timeout)
+WaypointStore::WaypointStore(std::filesystem::path path, std::chrono::milliseconds busy_timeout, bool create)
     : path_(std::move(path)), busy_timeout_(busy_timeout) {
+  if (!create) return;
   OpenOptions o;
   o.busy_timeout = busy_timeout;
   o.quick_check = false;

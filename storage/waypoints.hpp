@@ -46,9 +46,13 @@ class UnknownWaypoint : public std::invalid_argument {
 
 class WaypointStore {
  public:
-  // Creates or migrates the schema if needed (open_or_create, without the quick_check the daemon
-  // has already done). Throws StorageError / UnusableDatabase naming the file.
-  explicit WaypointStore(std::filesystem::path path, std::chrono::milliseconds busy_timeout = std::chrono::seconds(5));
+  // With `create`, creates or migrates the schema if needed (open_or_create, without the quick_check
+  // the daemon has already done) and throws StorageError / UnusableDatabase naming the file. Without
+  // it (plansd, whose storage has already opened the file, or reported why it could not: a
+  // read-only database must not stop the daemon), nothing is opened until the first call, and each
+  // call throws what is wrong then.
+  explicit WaypointStore(std::filesystem::path path, std::chrono::milliseconds busy_timeout = std::chrono::seconds(5),
+                         bool create = true);
 
   std::vector<WaypointRow> list() const;  // by id
   std::optional<WaypointRow> find(std::int64_t id) const;

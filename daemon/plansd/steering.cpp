@@ -29,7 +29,7 @@ storage::WaypointRow route_point(storage::WaypointStore& store, std::int64_t id)
 
 Steering::Steering(const config::DaemonConfig& config, const bus::SnapshotPublisher& publisher, api::StreamHub& stream,
                    Persistence& events, daemon::Logger& log)
-    : store_(config.storage.database), publisher_(publisher), stream_(stream), events_(events), log_(log) {}
+    : store_(config.storage.database, std::chrono::seconds(5), false), publisher_(publisher), stream_(stream), events_(events), log_(log) {}
 
 Steering::~Steering() {
   if (thread_.joinable()) {
