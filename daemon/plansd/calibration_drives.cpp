@@ -12,6 +12,7 @@
 #include <limits>
 
 #include "api/endpoints.hpp"
+#include "api/server.hpp"
 #include "api/time.hpp"
 #include "daemon/core/calibration_drive.hpp"
 #include "daemon/plansd/operator.hpp"
@@ -133,6 +134,7 @@ ApiReply store_magnetic(OperatorContext& ctx, daemon::FilterCore& core, const da
                 d.c0_rad / deg, d.a1_rad / deg, d.b1_rad / deg, d.a2_rad / deg, d.b2_rad / deg,
                 d.site_declination_rad / deg, r.fit.residual_rms_rad / deg, r.fit.sample_count);
   ctx.storage.calibrated(row, what);
+  api::publish_event(ctx.stream, row.obtained, "calibration", std::string("made: ") + what);
   ctx.log.notice(std::string("calibration made and applied: ") + what);
   j["obtained"] = api::format_utc(row.obtained);
   return ApiReply(200, std::move(j));
@@ -156,6 +158,7 @@ ApiReply store_survey(OperatorContext& ctx, daemon::FilterCore& core, const daem
                          std::string("odometer scale ") + what);
   ctx.storage.calibrated({storage::CalibrationKind::gyro_misalignment, {r.new_misalignment_rad}, when, "survey drive"},
                          std::string("gyro misalignment ") + what);
+  api::publish_event(ctx.stream, when, "calibration", std::string("made: odometer scale and gyro misalignment ") + what);
   ctx.log.notice(std::string("calibration made and applied ") + what);
   j["obtained"] = api::format_utc(when);
   return ApiReply(200, std::move(j));

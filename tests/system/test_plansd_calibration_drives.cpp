@@ -6,11 +6,13 @@
 // a vehicle would get.
 //
 // End to end: a `plans-sim record` calibration session played by `plansd --replay DIR --pace X
-// --hold` (the pace branch), the operator's commands at the session's standing times through
-// plansctl, the results compared with DIR/calibration_truth.json and found in the database. Live
-// CAN needs vcan, which this host lacks; until --pace is in plansd that test skips and says so
-// (FOR THE INTEGRATOR: it runs once the pace branch is merged).
+// --hold`, the operator's commands at the session's standing times through plansctl, the results
+// compared with DIR/calibration_truth.json and found in the database. (Live CAN needs vcan, which
+// this host lacks; the paced replay runs the same threads as live.)
+#include <chrono>
 #include <cmath>
+#include <future>
+#include <thread>
 #include <nlohmann/json.hpp>
 
 #include "plansd_process.hpp"
@@ -108,13 +110,9 @@ TEST(PlansdCalibrationDrives, CommandsAreAnsweredAsTheProcedureAllows) {
   EXPECT_EQ(d.stop(), 0) << d.log();
 }
 
-// FOR THE INTEGRATOR: needs `plansd --replay DIR --pace X --hold` (the pace branch), which serves
-// the API while the session plays at X times real time and holds at its end.
+// `plansd --replay DIR --pace X --hold` serves the API while the session plays at X times real
+// time, and holds at its end; --db keeps what it stores.
 TEST(PlansdCalibrationDrives, ARecordedCalibrationSessionIsCalibratedThroughTheApi) {
-  if (run({PLANSD, "--help"}).output.find("--pace") == std::string::npos) {
-    GTEST_SKIP() << "plansd has no --replay --pace --hold yet (the pace branch): the end-to-end system "
-                    "test of the calibration drives runs once it is merged";
-  }
   const auto dir = temp_dir("calibration-session");
   const auto session = dir / "session";
   auto rec = run({PLANS_SIM, "record", "--scenario", "calibration-drives", "--hours", "0.2", "--out", session.string()});
@@ -125,7 +123,8 @@ TEST(PlansdCalibrationDrives, ARecordedCalibrationSessionIsCalibratedThroughTheA
   write_file(dir / "plansd.toml", read_text(session / "session.toml") + "[api]\nlisten = \"127.0.0.1:" +
                                       std::to_string(port) + "\"\ntoken_file = \"" + (dir / "api-token").string() +
                                       "\"\n[storage]\ndatabase = \"" + (dir / "plans.db").string() + "\"\n");
-  Plansd d(PLANSD, {"--replay", session.string(), "--config", (dir / "plansd.toml").string(), "--pace", "30", "--hold"});
+  Plansd d(PLANSD, {"--replay", session.string(), "--config", (dir / "plansd.toml").string(), "--db",
+                    (dir / "plans.db").string(), "--pace", "30", "--hold"});
   const double epoch = truth["session_epoch_unix_s"].get<double>();
   // Waits until the session has reached t_s (seconds since its start), by the filter's bus time.
   auto at = [&](double t_s) {
@@ -165,9 +164,15 @@ TEST(PlansdCalibrationDrives, ARecordedCalibrationSessionIsCalibratedThroughTheA
   r = ctl({"magnetic", "start"});
   ASSERT_EQ(r.status, 0) << r.output;
   ASSERT_TRUE(at(675)) << d.log();
+  // The stored calibration is an event on the live stream too.
+  auto streamed = std::async(std::launch::async, [&] { return run({"curl", "-sN", "--max-time", "3", url + "/api/v1/stream"}); });
+  std::this_thread::sleep_for(std::chrono::milliseconds(700));
   r = ctl({"magnetic", "stop"});
   ASSERT_EQ(r.status, 0) << r.output;
   const auto swing = json::parse(r.output);
+  const std::string frames = streamed.get().output;
+  EXPECT_NE(frames.find("event: event\ndata: {"), std::string::npos) << frames;
+  EXPECT_NE(frames.find("\"kind\":\"calibration\""), std::string::npos) << frames;
 
   EXPECT_NEAR(survey["metres_per_pulse"]["new"].get<double>() / truth["odometer"]["true_metres_per_pulse"].get<double>(),
               1.0, 0.001);
