@@ -31,6 +31,21 @@ def pointer(*parts):
     return "#/" + "/".join(str(p).replace("~", "~0").replace("/", "~1") for p in parts)
 
 
+def carries_error(doc, schema):
+    """An error answer is the Error document, or a named document that requires its string `error`
+    (a calibration drive's 422 adds the fit's diagnostics)."""
+    if schema == {"$ref": "#/components/schemas/Error"}:
+        return True
+    if not isinstance(schema, dict) or set(schema) != {"$ref"}:
+        return False
+    try:
+        target = resolve(doc, schema)
+    except KeyError:
+        return False
+    return ("error" in target.get("required", [])
+            and target.get("properties", {}).get("error", {}).get("type") == "string")
+
+
 def resolve(doc, node):
     """Follows a local $ref (#/...) to what it names; raises KeyError for one that does not resolve."""
     seen = 0
@@ -126,8 +141,9 @@ def check_document(doc):
                     problems.append(f"{where} {status}: no description")
                 if status.isdigit() and int(status) >= 400:
                     schema = response.get("content", {}).get("application/json", {}).get("schema")
-                    if schema != {"$ref": "#/components/schemas/Error"}:
-                        problems.append(f"{where} {status}: an error answer that is not the Error document")
+                    if not carries_error(doc, schema):
+                        problems.append(f"{where} {status}: an error answer that is not the Error document "
+                                        "(or a document that requires its string `error`)")
     for name, schema in doc.get("components", {}).get("schemas", {}).items():
         try:
             Draft202012Validator.check_schema(schema)
