@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <memory>
 
+#include "api/export.hpp"
 #include "filter/gridref.hpp"
 
 namespace plans::api {
@@ -58,21 +59,6 @@ double gpx_coordinate(const CPLXMLNode* wpt, const char* key, double limit, cons
                 std::to_string(static_cast<int>(limit)));
   }
   return v;
-}
-
-std::string xml_escaped(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      default: out += c;
-    }
-  }
-  return out;
 }
 
 // CPL mini-XML counts lines from 0 ("Line 0: ..." is the first line): as people and editors count.
@@ -200,7 +186,7 @@ std::string waypoints_gpx(const std::vector<Waypoint>& list) {
     // 1e-9° is 0.1 mm: the stored double, for any use a GPX reader has.
     std::snprintf(buf, sizeof buf, "  <wpt lat=\"%.9f\" lon=\"%.9f\">", w.lat_deg, w.lon_deg);
     out += buf;
-    out += "<name>" + xml_escaped(w.name) + "</name></wpt>\n";
+    out += "<name>" + xml_escape(w.name) + "</name></wpt>\n";
   }
   out += "</gpx>\n";
   return out;
