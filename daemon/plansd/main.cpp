@@ -61,9 +61,18 @@ extended Kalman filter; the solution is served over HTTP/JSON (default 127.0.0.1
   --print-config      print the effective configuration as TOML and exit
   --help, --version
 
-API (GET; api/README.md): /api/v1/position, /state, /health, /track?since=&until=&limit=,
-/api/v1/stream (Server-Sent Events: position 1 Hz, health, event, fix; at most
-[api] max_stream_clients), /metrics (Prometheus text). A connection that has not sent its whole
+API (under /api/v1; every endpoint with its bodies and answers: GET /api/v1/openapi.json, api/README.md):
+  reads (GET)  position, state, health, track?since=&until=&limit=&smoothed=, fixes, events (paged
+               like track), track.geojson, track.gpx, waypoints, waypoints/ID, waypoints.gpx, route,
+               steer, mode, calibration, openapi.json; stream (Server-Sent Events: position and steer
+               1 Hz, health, event, fix; at most [api] max_stream_clients); /metrics (Prometheus text)
+  writes       POST waypoints, waypoints.gpx (import), fix (manual fix), start (start position),
+               mode (gyro, odometer_invalid), dg-reset, calibration/magnetic and calibration/survey
+               ({"action": "start"|"stop"|"cancel"}); PUT waypoints/ID, route; DELETE waypoints/ID
+Writes need "Authorization: Bearer TOKEN", the contents of [api] token_file (default
+/etc/plans/api-token; plansctl reads it): none 401, wrong 403. Off a loopback address reads need it
+too, and plansd refuses to start there without a token file. Bodies are JSON (at most 64 KiB; GPX at
+most 4 MiB) and unknown fields are a 400 naming them. A connection that has not sent its whole
 request within 2 s is closed; past 1024 open connections a new one is answered 503 at once.
 
 Signals: SIGTERM/SIGINT stop gracefully; SIGHUP reads the configuration again and applies what can
