@@ -12,7 +12,8 @@
 //  2. wrk -t2 -c4 -dS --latency /api/v1/position (4 keep-alive connections, as fast as wrk goes),
 //     and the same at a fixed 1 000 requests/s (a client of its own: Debian's wrk has no fixed rate),
 //  3. a new GET /api/v1/health while 8, 16 and 500 connections hold a half-sent request,
-//  4. 2000 malformed requests in a row, then a new GET /api/v1/health.
+//  4. 16 stream clients, 250 idle and 250 dribbling connections, and new clients' GET /api/v1/position,
+//  5. 2000 malformed requests in a row, then a new GET /api/v1/health.
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <poll.h>
@@ -161,6 +162,67 @@ void stuck_clients(int port, int n) {
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
 }
 
+// The connection model's target (issue 14, item 1): 16 stream clients reading, 250 idle
+// keep-alive connections that sent nothing and 250 dribbling a request a byte at a time, while new
+// clients ask GET /api/v1/position: each new client's time to its status line (20 of them, 50 ms
+// apart, inside the 2 s the dribblers have before their deadline closes them).
+void stream_idle_dribble(int port) {
+  std::atomic<bool> done{false};
+  std::atomic<long long> frames{0};
+  std::vector<std::jthread> readers;
+  for (int i = 0; i < 16; ++i) {
+    readers.emplace_back([&, fd = connect_to(port)] {
+      if (fd < 0) return;
+      const std::string req = "GET /api/v1/stream HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n";
+      (void)::send(fd, req.data(), req.size(), MSG_NOSIGNAL);
+      char buf[8192];
+      while (!done) {
+        pollfd p{fd, POLLIN, 0};
+        if (::poll(&p, 1, 100) <= 0) continue;
+        const ssize_t n = ::recv(fd, buf, sizeof buf, 0);
+        if (n <= 0) break;
+        for (ssize_t k = 0; k + 6 < n; ++k) frames += std::memcmp(buf + k, "event:", 6) == 0;
+      }
+      ::close(fd);
+    });
+  }
+  std::vector<int> idle, dribbling;
+  for (int i = 0; i < 250; ++i) idle.push_back(connect_to(port));
+  for (int i = 0; i < 250; ++i) dribbling.push_back(connect_to(port));
+  const std::string request = "GET /api/v1/health HTTP/1.1\r\nHost: 127.0.0.1\r\n";
+  std::jthread dribbler([&] {
+    for (std::size_t k = 0; k < request.size() && !done; ++k) {
+      for (const int fd : dribbling) {
+        if (fd >= 0) (void)::send(fd, request.data() + k, 1, MSG_NOSIGNAL | MSG_DONTWAIT);
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(30));
+    }
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const std::string position = "GET /api/v1/position HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n";
+  std::vector<double> ms;
+  int failed = 0;
+  for (int i = 0; i < 20; ++i) {
+    const auto t0 = Clock::now();
+    const int fd = connect_to(port);
+    const int status = status_within(fd, position, 10000);
+    if (fd >= 0) ::close(fd);
+    if (status == 200) ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+    else ++failed;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  done = true;
+  dribbler = {};
+  readers.clear();
+  for (const int fd : idle) if (fd >= 0) ::close(fd);
+  for (const int fd : dribbling) if (fd >= 0) ::close(fd);
+  std::sort(ms.begin(), ms.end());
+  std::printf("16 stream clients (%lld frames read) + 250 idle + 250 dribbling connections: %zu new GET /position "
+              "answered (%d not), median %.2f ms, max %.2f ms\n", frames.load(), ms.size(), failed,
+              ms.empty() ? 0.0 : ms[ms.size() / 2], ms.empty() ? 0.0 : ms.back());
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+}
+
 void malformed(int port, int n) {
   int answered = 0;
   const auto t0 = Clock::now();
@@ -258,6 +320,7 @@ int main(int argc, char** argv) {
   }
   std::printf("\n");
   for (const int n : {8, 16, 500}) stuck_clients(port, n);
+  stream_idle_dribble(port);
   malformed(port, 2000);
   stop = true;
   if (server) server->stop();
