@@ -17,6 +17,7 @@
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <poll.h>
+#include <sys/prctl.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -99,18 +100,21 @@ void fixed_rate(int port, int connections, int rate, int seconds) {
   const auto period = std::chrono::nanoseconds(1000000000LL * connections / rate);
   const auto start = Clock::now() + std::chrono::milliseconds(100);
   const auto end = start + std::chrono::seconds(seconds);
-  std::vector<std::vector<double>> lat(static_cast<std::size_t>(connections));
+  std::vector<std::vector<double>> lat(static_cast<std::size_t>(connections)), service(lat.size());
   std::atomic<int> failures{0};
   {
     std::vector<std::jthread> threads;
     for (int c = 0; c < connections; ++c) {
       threads.emplace_back([&, c] {
+        // The client's own timer slack (50 us by default) would be counted as the server's lateness.
+        ::prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
         const int fd = connect_to(port);
         const std::string req = "GET /api/v1/position HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n";
         auto due = start + period * c / connections;
         std::string buf;
         while (due < end && fd >= 0) {
           std::this_thread::sleep_until(due);
+          const auto sent = Clock::now();
           if (::send(fd, req.data(), req.size(), MSG_NOSIGNAL) < 0) break;
           buf.clear();
           bool complete = false;
@@ -128,21 +132,32 @@ void fixed_rate(int port, int connections, int rate, int seconds) {
             ++failures;
             break;
           }
-          lat[static_cast<std::size_t>(c)].push_back(std::chrono::duration<double, std::micro>(Clock::now() - due).count());
+          const auto answered = Clock::now();
+          lat[static_cast<std::size_t>(c)].push_back(std::chrono::duration<double, std::micro>(answered - due).count());
+          service[static_cast<std::size_t>(c)].push_back(std::chrono::duration<double, std::micro>(answered - sent).count());
           due += period;
         }
         if (fd >= 0) ::close(fd);
       });
     }
   }
-  std::vector<double> all;
-  for (const auto& l : lat) all.insert(all.end(), l.begin(), l.end());
-  std::sort(all.begin(), all.end());
-  const auto q = [&](double f) { return all.empty() ? 0.0 : all[std::min(all.size() - 1, static_cast<std::size_t>(f * static_cast<double>(all.size())))]; };
+  const auto sorted = [](const std::vector<std::vector<double>>& per) {
+    std::vector<double> all;
+    for (const auto& l : per) all.insert(all.end(), l.begin(), l.end());
+    std::sort(all.begin(), all.end());
+    return all;
+  };
+  const std::vector<double> all = sorted(lat), sent = sorted(service);
+  const auto at = [](const std::vector<double>& v, double f) {
+    return v.empty() ? 0.0 : v[std::min(v.size() - 1, static_cast<std::size_t>(f * static_cast<double>(v.size())))];
+  };
+  const auto q = [&](double f) { return at(all, f); };
   std::printf("\nfixed rate: %d requests/s of GET /api/v1/position over %d keep-alive connections for %d s: "
               "%zu answered, %d failed\n  latency from the due time: p50 %.0f us, p90 %.0f us, p99 %.0f us, "
               "p99.9 %.0f us, max %.0f us\n", rate, connections, seconds, all.size(), failures.load(), q(0.5), q(0.9),
               q(0.99), q(0.999), all.empty() ? 0.0 : all.back());
+  std::printf("  from the send to the whole answer: p50 %.0f us, p90 %.0f us, p99 %.0f us, p99.9 %.0f us\n",
+              at(sent, 0.5), at(sent, 0.9), at(sent, 0.99), at(sent, 0.999));
 }
 
 void stuck_clients(int port, int n) {
