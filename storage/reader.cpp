@@ -133,4 +133,9 @@ std::int64_t Reader::track_count() const {
   return connect().query_int("SELECT count(*) FROM track");
 }
 
+std::optional<OperatorModes> Reader::operator_modes() const {
+  Database db = connect();
+  return read_operator_modes(db);
+}
+
 }  // namespace plans::storage

@@ -10,6 +10,7 @@
 #include <optional>
 #include <vector>
 
+#include "storage/operator_modes.hpp"
 #include "storage/rows.hpp"
 #include "storage/sqlite.hpp"
 
@@ -59,6 +60,8 @@ class Reader {
   std::vector<EventRow> query_events(std::optional<UtcTime> since, std::optional<UtcTime> until,
                                      int limit) const;
   std::int64_t track_count() const;
+  // The operator's modes as plansd last stored them (storage/operator_modes.hpp); none if never.
+  std::optional<OperatorModes> operator_modes() const;
 
   const std::filesystem::path& path() const { return path_; }
 

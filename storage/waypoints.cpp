@@ -159,4 +159,16 @@ bool WaypointStore::advance(int leg) {
   return moved;
 }
 
+void WaypointStore::set_operator_modes(const OperatorModes& modes) {
+  Database db = open();
+  Transaction tx(db);
+  write_operator_modes(db, modes);
+  tx.commit();
+}
+
+std::optional<OperatorModes> WaypointStore::operator_modes() const {
+  Database db = open();
+  return read_operator_modes(db);
+}
+
 }  // namespace plans::storage

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "storage/operator_modes.hpp"
 #include "storage/sqlite.hpp"
 
 namespace plans::storage {
@@ -73,6 +74,10 @@ class WaypointStore {
   // The active leg moves from `leg` to leg + 1, only if it is still `leg` (another writer may have
   // set a new route meanwhile): true when it moved.
   bool advance(int leg);
+
+  // The operator's modes (storage/operator_modes.hpp), in one transaction; none if never written.
+  void set_operator_modes(const OperatorModes& modes);
+  std::optional<OperatorModes> operator_modes() const;
 
  private:
   Database open() const;

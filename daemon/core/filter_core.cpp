@@ -74,7 +74,10 @@ std::string_view name(CoreEventKind kind) {
 FilterCore::FilterCore(CoreConfig config, const geomag::MagneticModel* model, const terrain::ElevationMap* map,
                        SnapshotSink on_snapshot, TrackSink on_track)
     : config_(std::move(config)), model_(model), map_(map), on_snapshot_(std::move(on_snapshot)),
-      on_track_(std::move(on_track)) {}
+      on_track_(std::move(on_track)) {
+  operator_mode_ = config_.operator_gyro_mode;
+  odometer_invalid_ = config_.odometer_invalid;
+}
 
 void FilterCore::count(bus::SensorId s, bool good, bus::BusTime t) {
   auto& h = health_[static_cast<std::size_t>(s)];

@@ -42,6 +42,10 @@ struct CoreConfig {
   };
   std::optional<Resume> resume;
   std::string start_note = "cold start";  // what /health says about the start
+  // The operator's modes when the filter is made (plansd: as last stored, storage/operator_modes.hpp):
+  // kept as if entered before the start (set_gyro_mode, set_odometer_invalid).
+  std::optional<nav::GyroMode> operator_gyro_mode;
+  bool odometer_invalid = false;
   double state_interval_s = 60.0;         // the full state for storage, bus time
 };
 

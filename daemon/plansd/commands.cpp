@@ -11,6 +11,7 @@
 #include "daemon/plansd/commands.hpp"
 #include "filter/gridref.hpp"
 #include "storage/reader.hpp"
+#include "storage/waypoints.hpp"
 
 namespace plans::plansd {
 
@@ -140,7 +141,17 @@ ApiReply post_mode(OperatorContext& ctx, const ApiRequest& request) {
     }
     return state;
   });
-  return {200, mode_json(m)};
+  // Kept for the next start (a crash or a restart must not end odometer-invalid mode on the ice).
+  Json answer = mode_json(m);
+  try {
+    storage::WaypointStore(ctx.config.storage.database, std::chrono::seconds(2), false)
+        .set_operator_modes({m.operator_mode, m.odometer_invalid});
+  } catch (const std::exception& e) {
+    const std::string note = std::string("in force, but not stored for the next start: ") + e.what();
+    ctx.log.warning("mode command " + note);
+    answer["note"] = m.note.empty() ? note : m.note + "; " + note;
+  }
+  return {200, std::move(answer)};
 }
 
 ApiReply post_dg_reset(OperatorContext& ctx, const ApiRequest& request) {

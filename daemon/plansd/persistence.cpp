@@ -119,6 +119,20 @@ Persistence::Persistence(const config::DaemonConfig& c, daemon::CoreConfig& core
     log.notice("calibration applied: " + applied.description);
     in_use_.push_back(applied.row);
   }
+  // The operator's modes outlive a restart: what was set on drifting ice still holds.
+  if (reader) {
+    try {
+      if (const auto modes = reader->operator_modes()) {
+        core.operator_gyro_mode = modes->gyro_mode;
+        core.odometer_invalid = modes->odometer_invalid;
+        log.notice(std::string("operator modes restored: gyro mode ") +
+                   (modes->gyro_mode ? std::string(nav::name(*modes->gyro_mode)) : std::string("as the unit reports")) +
+                   ", odometer-invalid mode " + (modes->odometer_invalid ? "on" : "off"));
+      }
+    } catch (const storage::StorageError& e) {
+      log.warning(std::string("storage: the operator's modes cannot be read, the unit's apply: ") + e.what());
+    }
+  }
 
   storage::WriterOptions w;
   w.database = path_;

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "storage/reader.hpp"
 #include "storage/schema.hpp"
 #include "tests/storage/fixtures.hpp"
 
@@ -129,6 +130,30 @@ TEST(WaypointStore, AFileRemovedUnderItIsNamed) {
     ADD_FAILURE() << "no error";
   } catch (const StorageError& e) {
     EXPECT_NE(std::string(e.what()).find("missing"), std::string::npos) << e.what();
+  }
+}
+
+// The operator's modes: none until written, then what was written, through another connection
+// (the Reader plansd starts with) too; a value this program does not know is an error naming it.
+TEST(WaypointStore, KeepsTheOperatorsModes) {
+  TempDir dir;
+  WaypointStore store(dir / "plans.db");
+  EXPECT_FALSE(store.operator_modes());
+  EXPECT_FALSE(Reader(dir / "plans.db").operator_modes());
+  store.set_operator_modes({nav::GyroMode::directional, true});
+  EXPECT_EQ(store.operator_modes(), (OperatorModes{nav::GyroMode::directional, true}));
+  EXPECT_EQ(Reader(dir / "plans.db").operator_modes(), (OperatorModes{nav::GyroMode::directional, true}));
+  store.set_operator_modes({std::nullopt, false});
+  EXPECT_EQ(Reader(dir / "plans.db").operator_modes(), (OperatorModes{std::nullopt, false}));
+  {
+    Database db = Database::open(dir / "plans.db", OpenMode::read_write, std::chrono::seconds(1));
+    write_meta(db, "operator_odometer_invalid", "maybe");
+  }
+  try {
+    (void)store.operator_modes();
+    FAIL() << "an unknown value was read";
+  } catch (const StorageError& e) {
+    EXPECT_NE(std::string(e.what()).find("operator_odometer_invalid is 'maybe'"), std::string::npos) << e.what();
   }
 }
 

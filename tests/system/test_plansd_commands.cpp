@@ -1,37 +1,21 @@
 // plansd live, its receiver on a pty, taking the operator's commands over the API and plansctl: the
 // start position, manual fixes gated and stored (source "manual"), the gyro and odometer modes and
 // the DG reset as events, the calibrations in force; bad input, the size limit and the token.
-#include <pty.h>
-
 #include "bridges/nmea/encoder.hpp"
-#include "tests/system/plansd_process.hpp"
+#include "tests/system/pty.hpp"
 
 namespace plans::system_test {
 namespace {
 
 // The receiver's end: plansd reads the slave, the test writes the master.
-struct Receiver {
-  int master = -1, slave = -1;
-  std::string path;
-  Receiver() {
-    char name[256];
-    if (::openpty(&master, &slave, name, nullptr, nullptr) != 0) throw std::runtime_error("openpty");
-    path = name;
-    ::fcntl(master, F_SETFD, FD_CLOEXEC);
-    ::fcntl(slave, F_SETFD, FD_CLOEXEC);
-  }
-  ~Receiver() {
-    ::close(master);
-    ::close(slave);
-  }
+struct Receiver : Pty {
   void fix(double tod, double lat, double lon) const {
     nmea::Gga g;
     g.time_of_day_s = tod, g.lat_deg = lat, g.lon_deg = lon, g.fix_quality = 1, g.satellites = 9, g.hdop = 1.0;
     g.alt_msl_m = 70.0, g.geoid_sep_m = 0.0;
     nmea::Zda z;
     z.time_of_day_s = tod, z.date = nmea::Date{2026, 12, 14};
-    const std::string s = nmea::encode(z) + "\r\n" + nmea::encode(g) + "\r\n";
-    EXPECT_EQ(::write(master, s.data(), s.size()), static_cast<ssize_t>(s.size()));
+    write(nmea::encode(z) + "\r\n" + nmea::encode(g) + "\r\n");
   }
 };
 
@@ -44,7 +28,7 @@ TEST(PlansdCommands, StartFixModesAndCalibrationOverTheApiAndPlansctl) {
   const std::string url = "http://127.0.0.1:" + std::to_string(port);
   const std::string token = write_token(dir);
   const std::string token_file = (dir / "api-token").string();
-  write_file(dir / "plansd.toml", "[can]\nenabled = false\n[receiver]\ndevice = \"" + rx.path +
+  write_file(dir / "plansd.toml", "[can]\nenabled = false\n[receiver]\ndevice = \"" + rx.slave_path +
                                       "\"\nbaud = 9600\n[api]\nlisten = \"127.0.0.1:" + std::to_string(port) +
                                       "\"\ntoken_file = \"" + token_file + "\"\n[storage]\ndatabase = \"" +
                                       (dir / "plans.db").string() + "\"\n");
@@ -174,6 +158,54 @@ TEST(PlansdCommands, StartFixModesAndCalibrationOverTheApiAndPlansctl) {
   EXPECT_EQ((*cal)["history"].size(), 0u);
   EXPECT_EQ(d.stop(), 0) << d.log();
   std::filesystem::remove_all(dir);
+}
+
+// The operator's modes outlive a crash and a restart: odometer-invalid mode set on drifting ice
+// still holds when plansd comes back, until the operator turns it off.
+TEST(PlansdCommands, ModesOutliveACrashAndARestart) {
+  const auto dir = temp_dir("commands-modes");
+  Receiver rx;
+  const int port = free_port();
+  const std::string token = write_token(dir);
+  write_file(dir / "plansd.toml", "[can]\nenabled = false\n[receiver]\ndevice = \"" + rx.slave_path +
+                                      "\"\nbaud = 9600\n[api]\nlisten = \"127.0.0.1:" + std::to_string(port) +
+                                      "\"\ntoken_file = \"" + (dir / "api-token").string() + "\"\n[storage]\ndatabase = \"" +
+                                      (dir / "plans.db").string() + "\"\n");
+  const std::vector<std::string> args{"--config", (dir / "plansd.toml").string()};
+  auto modes = [&] {
+    int status = 0;
+    const auto j = get_json(port, "/api/v1/mode", &status);
+    EXPECT_EQ(status, 200);
+    return j.value_or(nlohmann::json::object());
+  };
+  {
+    Plansd d(PLANSD, args);
+    ASSERT_TRUE(d.wait_for("plansd started")) << d.log();
+    EXPECT_EQ(modes()["odometer_invalid"], false);
+    const auto r = post_json(port, "/api/v1/mode", {{"odometer_invalid", true}, {"gyro_mode", "directional"}}, token);
+    ASSERT_EQ(r.status, 200) << r.body;
+    EXPECT_EQ(r.json()["odometer_invalid"], true);
+    EXPECT_EQ(r.json()["note"].get<std::string>().find("not stored"), std::string::npos) << r.body;
+    d.stop(SIGKILL);
+  }
+  {
+    Plansd d(PLANSD, args);
+    ASSERT_TRUE(d.wait_for("plansd started")) << d.log();
+    EXPECT_NE(d.log().find("operator modes restored: gyro mode directional, odometer-invalid mode on"), std::string::npos)
+        << d.log();
+    const auto m = modes();
+    EXPECT_EQ(m["odometer_invalid"], true) << m.dump();
+    EXPECT_EQ(m["operator_gyro_mode"], "directional") << m.dump();
+    const auto r = post_json(port, "/api/v1/mode", {{"odometer_invalid", false}, {"gyro_mode", "unit"}}, token);
+    ASSERT_EQ(r.status, 200) << r.body;
+    EXPECT_EQ(d.stop(), 0) << d.log();
+  }
+  Plansd d(PLANSD, args);
+  ASSERT_TRUE(d.wait_for("plansd started")) << d.log();
+  const auto m = modes();
+  EXPECT_EQ(m["odometer_invalid"], false) << m.dump();
+  EXPECT_TRUE(m["operator_gyro_mode"].is_null()) << m.dump();
+  EXPECT_EQ(d.stop(), 0) << d.log();
 }
 
 }  // namespace
