@@ -51,8 +51,20 @@ struct LinkHealth {
   std::uint64_t kernel_drops = 0;  // CAN: frames the kernel dropped, its socket queue full (SO_RXQ_OVFL)
   std::uint64_t write_drops = 0;   // receiver: aiding lines not written (queue full, cut off by a loss)
 };
+// An output other vehicle software reads (the gpsd protocol server, NMEA 0183 over TCP): "off" when
+// not configured, else "listening".
+struct OutputHealth {
+  std::string state = "off";
+  std::uint16_t port = 0;            // the port it listens on (0 when off)
+  std::uint64_t clients = 0;         // connected now
+  std::uint64_t connections = 0;     // accepted since start
+  std::uint64_t messages_sent = 0;   // objects or sentences queued to clients (written unless dropped)
+  std::uint64_t drops = 0;           // clients dropped for not reading (their queue overflowed)
+  std::uint64_t refused = 0;         // connections closed at once: max_clients were connected
+};
 struct Links {
   LinkHealth can, receiver;
+  OutputHealth gpsd_out, nmea_out;
 };
 
 // What a replay refused or saw rejected in one recorded log file, by reason (daemon/core/replay.hpp).
@@ -94,6 +106,9 @@ struct Snapshot {
   Health health = Health::fault;
   std::vector<std::string> problems;   // why health is not ok, one line each
   std::optional<double> last_fix_age_s;  // since the last accepted position fix (GNSS or Transit)
+  // Since the last GNSS position fix the filter took (the one that started it included), s; the
+  // outputs' GNSS-aided vs dead-reckoning status (gpsd status 6/5, GGA quality 1/6).
+  std::optional<double> last_gnss_fix_age_s;
   Eigen::Matrix<double, 8, 1> x = Eigen::Matrix<double, 8, 1>::Zero();
   Eigen::Matrix<double, 8, 8> P = Eigen::Matrix<double, 8, 8>::Zero();
   std::array<SensorHealth, kSensorIds> sensors{};

@@ -48,7 +48,7 @@ plans_add_tests(daemon LIBS plans_daemon)
 target_link_libraries(daemon_test_calibration_session PRIVATE plans_sim nlohmann_json::nlohmann_json)
 plans_add_tests(storage LIBS plans_storage)
 # Bridge and edge tests: one folder per library, present once the library is.
-foreach(sub io nmea can socketcan serial config api cli)
+foreach(sub io nmea can socketcan serial config api cli outputs)
   if(TARGET plans_${sub})
     plans_add_tests(${sub} LIBS plans_${sub})
   endif()

@@ -306,6 +306,7 @@ void FilterCore::dispatch(double t_s, const bus::Payload& p) {
                                            : g.hdop * config_.filter.gnss_sigma_per_hdop_m;
               start_at(t_s, {g.lat_rad, g.lon_rad, g.height_msl_m.value_or(0.0)}, sigma);
               started_by_fix(nav::Fusion::gnss_position, t_s, g.lat_rad, g.lon_rad, sigma);
+              last_gnss_fix_ = bus::bus_time(t_s);
               return;
             }
             if (g.sigma) {
@@ -343,6 +344,8 @@ void FilterCore::dispatch(double t_s, const bus::Payload& p) {
     const auto i = static_cast<std::size_t>(f);
     if (after[i].accepted > before[i].accepted) last_fix_ = bus::bus_time(t_s);
   }
+  const auto gnss = static_cast<std::size_t>(nav::Fusion::gnss_position);
+  if (after[gnss].accepted > before[gnss].accepted) last_gnss_fix_ = bus::bus_time(t_s);
 }
 
 bus::Health FilterCore::assess(std::vector<std::string>& problems) const {
@@ -420,6 +423,7 @@ std::shared_ptr<const bus::Snapshot> FilterCore::snapshot() const {
     s->x = nav_->navigator().ekf().x();
     s->P = nav_->navigator().ekf().P();
     if (last_fix_ && now_) s->last_fix_age_s = bus::seconds(*now_) - bus::seconds(*last_fix_);
+    if (last_gnss_fix_ && now_) s->last_gnss_fix_age_s = bus::seconds(*now_) - bus::seconds(*last_gnss_fix_);
   }
   return s;
 }

@@ -238,6 +238,7 @@ class FilterCore {
   std::optional<bus::AttitudeSample> attitude_;
   std::optional<bus::BusTime> attitude_time_;
   std::optional<bus::BusTime> last_fix_;
+  std::optional<bus::BusTime> last_gnss_fix_;  // accepted, or the one that started the filter
   long fixes_seen_ = 0;
   // The operator's modes, kept until the filter starts; and the last gyro reading before it, which a
   // start heading is relative to (the DR heading is the gyro's plus the adjustment).
