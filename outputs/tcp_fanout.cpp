@@ -201,24 +201,29 @@ void TcpFanout::read_client(ClientId id, Client& c) {
       if (ch == '\n') {
         if (!c.discarding) {
           if (!c.in.empty() && c.in.back() == '\r') c.in.pop_back();
-          handler_.on_line(id, c.in);
+          if (!c.in.empty()) handler_.on_line(id, c.in);
         }
         c.in.clear();
         c.discarding = false;
-      } else if (!c.discarding) {
-        if (c.in.size() >= limits_.max_line_bytes) {
-          c.discarding = true;  // an over-long line: dropped to its end
-          c.in.clear();
-        } else {
-          c.in += ch;
-        }
+        c.braces = 0;
+        continue;
       }
-    }
-    // gpsd's clients often end a command with ';' and no newline: a complete-looking request is
-    // taken without waiting for one.
-    if (!c.discarding && !c.in.empty() && c.in.front() == '?' && c.in.back() == ';' && !c.close) {
-      handler_.on_line(id, c.in);
-      c.in.clear();
+      if (c.discarding) continue;
+      if (c.in.size() >= limits_.max_line_bytes) {
+        c.discarding = true;  // an over-long line: dropped to its end
+        c.in.clear();
+        continue;
+      }
+      c.in += ch;
+      if (ch == '{') ++c.braces;
+      if (ch == '}') --c.braces;
+      // gpsd's clients end a command with ';' and often no newline ("?WATCH={...};"): a request
+      // is complete at a ';' outside its JSON argument.
+      if (ch == ';' && c.in.front() == '?' && c.braces <= 0) {
+        handler_.on_line(id, c.in);
+        c.in.clear();
+        c.braces = 0;
+      }
     }
   }
 }

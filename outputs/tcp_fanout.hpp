@@ -2,8 +2,9 @@
 // one thread polls the listening socket and every client (non-blocking), each client has a bounded
 // queue of bytes not yet written, and a client whose queue would overflow (it stopped reading) is
 // dropped, its connection closed. What a client sends is read in bounded slices and cut into lines
-// of bounded length, so an idle client, a slow one or one sending junk costs the others nothing.
-// The same pattern as the API's live stream (api/stream.hpp), on plain sockets.
+// of bounded length (a line also ends at the ';' that ends a gpsd request), so an idle client, a
+// slow one or one sending junk costs the others nothing. The same pattern as the API's live stream
+// (api/stream.hpp), on plain sockets.
 #pragma once
 
 #include <atomic>
@@ -71,6 +72,7 @@ class TcpFanout {
     std::size_t out_offset = 0;
     std::string in;            // an incomplete line
     bool discarding = false;   // inside an over-long line
+    int braces = 0;            // '{' minus '}' in `in` (a gpsd request's JSON argument)
     bool close = false;        // dropped or gone: closed after this round
   };
   void run(std::stop_token stop);
