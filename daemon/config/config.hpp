@@ -122,6 +122,24 @@ struct RecordConfig {
   bool operator==(const RecordConfig&) const = default;
 };
 
+// [gpsd_out] The gpsd protocol server other vehicle software reads (docs/integration.md): gpspipe,
+// cgps, python3-gps, libgps. Off unless enabled; its own port, gpsd itself keeps 2947.
+struct GpsdOutConfig {
+  bool enabled = false;
+  ListenAddress listen{"127.0.0.1", 2948};
+  int max_clients = 32;  // at once (1..1024); one more is closed at once
+  bool operator==(const GpsdOutConfig&) const = default;
+};
+
+// [nmea_out] NMEA 0183 over TCP (talker IN: GGA, RMC, HDT, VTG, GST, ZDA at 1 Hz): OpenCPN, Signal K.
+// Off unless enabled; 10110 is the port those programs expect.
+struct NmeaOutConfig {
+  bool enabled = false;
+  ListenAddress listen{"127.0.0.1", 10110};
+  int max_clients = 32;  // at once (1..1024)
+  bool operator==(const NmeaOutConfig&) const = default;
+};
+
 struct DaemonConfig {
   CanConfig can;
   ReceiverConfig receiver;
@@ -131,6 +149,8 @@ struct DaemonConfig {
   StorageConfig storage;
   LogConfig log;
   RecordConfig record;
+  GpsdOutConfig gpsd_out;
+  NmeaOutConfig nmea_out;
   bool operator==(const DaemonConfig&) const = default;
 };
 

@@ -88,6 +88,16 @@ void can(Visitor& v, CanConfig& c) {
           "reopen_backoff_initial_ms must not exceed reopen_backoff_max_ms");
 }
 
+// [gpsd_out] and [nmea_out]: enabled, listen, max_clients.
+void output(Visitor& v, bool& enabled, ListenAddress& address, int& max_clients) {
+  v.boolean("enabled", enabled);
+  const std::string before = format_listen_address(address);
+  std::string listen = before;
+  v.text("listen", listen, "\"HOST:PORT\" or \"[IPv6]:PORT\"", check_listen_address);
+  if (listen != before) address = parse_listen_address(listen);  // checked by the reader
+  v.whole("max_clients", max_clients, ints(1, 1024));
+}
+
 void receiver(Visitor& v, ReceiverConfig& c) {
   v.text("device", c.device, "an absolute device path, or \"\" for no receiver", check_device_path);
   v.whole("baud", c.baud,
@@ -252,6 +262,8 @@ void walk(Visitor& v, DaemonConfig& c) {
     v.text("dir", dir, "a directory path, or \"\" for no recording", nullptr);
     c.record.dir = dir;
   });
+  v.table("gpsd_out", [&] { output(v, c.gpsd_out.enabled, c.gpsd_out.listen, c.gpsd_out.max_clients); });
+  v.table("nmea_out", [&] { output(v, c.nmea_out.enabled, c.nmea_out.listen, c.nmea_out.max_clients); });
 }
 
 }  // namespace plans::config::detail

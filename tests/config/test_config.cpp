@@ -135,6 +135,12 @@ TEST(Defaults, AreTheContractValues) {
   EXPECT_FALSE(c.storage.create_fresh_if_unusable);
   EXPECT_EQ(c.log.level, LogLevel::info);
   EXPECT_TRUE(c.record.dir.empty());
+  EXPECT_FALSE(c.gpsd_out.enabled);
+  EXPECT_EQ(format_listen_address(c.gpsd_out.listen), "127.0.0.1:2948");
+  EXPECT_EQ(c.gpsd_out.max_clients, 32);
+  EXPECT_FALSE(c.nmea_out.enabled);
+  EXPECT_EQ(format_listen_address(c.nmea_out.listen), "127.0.0.1:10110");
+  EXPECT_EQ(c.nmea_out.max_clients, 32);
   FilterConfig filter_defaults;
   filter_defaults.navigator = nav::NavigatorConfig{};
   EXPECT_TRUE(c.filter == filter_defaults);
@@ -305,6 +311,34 @@ namespace {
 
 TEST(Storage, RetentionDaysZeroKeepsEverythingAndIsValid) {
   EXPECT_EQ(parse_config("[storage]\nretention_days = 0\n", "keep.toml").storage.retention_days, 0);
+}
+
+}  // namespace
+}  // namespace plans::config
+
+namespace plans::config {
+namespace {
+
+TEST(Outputs, GpsdAndNmeaOutSectionsAreReadAndChecked) {
+  const DaemonConfig c = parse_config(
+      "[gpsd_out]\nenabled = true\nlisten = \"[::1]:2949\"\nmax_clients = 4\n"
+      "[nmea_out]\nenabled = true\nlisten = \"0.0.0.0:10111\"\n",
+      "out.toml");
+  EXPECT_TRUE(c.gpsd_out.enabled);
+  EXPECT_EQ(c.gpsd_out.listen.host, "::1");
+  EXPECT_EQ(c.gpsd_out.listen.port, 2949);
+  EXPECT_EQ(c.gpsd_out.max_clients, 4);
+  EXPECT_TRUE(c.nmea_out.enabled);
+  EXPECT_EQ(format_listen_address(c.nmea_out.listen), "0.0.0.0:10111");
+  EXPECT_EQ(parse_config(to_toml(c), "again.toml"), c);
+  try {
+    (void)parse_config("[gpsd_out]\nlisten = \"\"\n[nmea_out]\nmax_clients = 0\n", "bad.toml");
+    FAIL();
+  } catch (const ConfigError& e) {
+    ASSERT_EQ(e.errors().size(), 2u);
+    EXPECT_THAT(e.errors()[0], StartsWith("bad.toml:2:1: gpsd_out.listen: expected"));
+    EXPECT_THAT(e.errors()[1], StartsWith("bad.toml:4:1: nmea_out.max_clients: expected an integer in [1, 1024]"));
+  }
 }
 
 }  // namespace

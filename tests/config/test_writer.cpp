@@ -118,11 +118,12 @@ TEST(ConfigKeys, AreUniqueDottedAndCoverTheNavigator) {
   const std::set<std::string> unique(keys.begin(), keys.end());
   EXPECT_EQ(unique.size(), keys.size());
   EXPECT_EQ(keys.front(), "can.interface");
-  EXPECT_EQ(keys.back(), "record.dir");
+  EXPECT_EQ(keys.back(), "nmea_out.max_clients");
   for (const std::string_view k :
        {"filter.gate_sigma.gnss_velocity", "filter.sensor_timeout_s.gnss", "filter.start.lat_deg",
         "filter.process.gyro_drift.sigma_deg_per_h", "filter.transit_model.max_fix_elevation_deg",
-        "filter.late_fix_checkpoint_s", "api.listen", "storage.create_fresh_if_unusable"}) {
+        "filter.late_fix_checkpoint_s", "api.listen", "storage.create_fresh_if_unusable",
+        "gpsd_out.enabled", "gpsd_out.listen", "nmea_out.listen"}) {
     EXPECT_EQ(unique.count(std::string(k)), 1U) << k;
   }
   // One key per gate and per sensor timeout, named as the navigator names them.
