@@ -156,7 +156,15 @@ Json health_json(const bus::Snapshot& s) {
     return Json{{"state", l.state}, {"connects", l.connects}, {"losses", l.losses},
                 {"kernel_drops", l.kernel_drops}, {"write_drops", l.write_drops}};
   };
-  j["links"] = {{"can", link(s.links.can)}, {"receiver", link(s.links.receiver)}};
+  auto output = [](const bus::OutputHealth& o) {
+    return Json{{"state", o.state},           {"port", o.port},   {"clients", o.clients},
+                {"connections", o.connections}, {"messages_sent", o.messages_sent},
+                {"drops", o.drops},           {"refused", o.refused}};
+  };
+  j["links"] = {{"can", link(s.links.can)},
+                {"receiver", link(s.links.receiver)},
+                {"gpsd_out", output(s.links.gpsd_out)},
+                {"nmea_out", output(s.links.nmea_out)}};
   j["bus"] = {{"delivered", s.bus.delivered},
               {"overflow", s.bus.overflow},
               {"reordered", s.bus.reordered},

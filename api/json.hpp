@@ -41,7 +41,9 @@ Json state_json(const bus::Snapshot& s);
 // {last_age_s (null if never heard), rate_hz, frames, errors}}. Additions: time, problems
 // [strings], bus {delivered, overflow, reordered, late}, fusion {map_baro, …: {accepted, rejected,
 // last_innovation, last_test_ratio}}, inputs {odometer, gyro, magnetic, baro, gnss: {last_s,
-// stale}} (the navigator's view, last_s on the filter clock), gyro_mode, gyro_settled,
+// stale}} (the navigator's view, last_s on the filter clock), links {can, receiver: {state, connects,
+// losses, kernel_drops, write_drops}, gpsd_out, nmea_out: {state "off"|"listening"|"stopped", port,
+// clients, connections, messages_sent, drops, refused}}, gyro_mode, gyro_settled,
 // heading_initialised, dg_fallback, magnetic_deweighted, odometer_invalid, no_map, dg_resets;
 // during a paced replay (plansd --replay --pace) also replay (replay_json).
 Json health_json(const bus::Snapshot& s);

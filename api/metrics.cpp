@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string_view>
+#include <utility>
 
 #include "filter/geodesy.hpp"
 
@@ -106,6 +107,24 @@ void snapshot_metrics(Writer& w, const bus::Snapshot& s) {
         static_cast<double>(s.bus.reordered));
   w.one("bus_late_total", "counter", "Measurements rejected for arriving after the reorder window.",
         static_cast<double>(s.bus.late));
+  // The outputs to other vehicle software, by output = gpsd_out, nmea_out (only those enabled).
+  const std::pair<const char*, const bus::OutputHealth*> outputs[] = {{"gpsd_out", &s.links.gpsd_out},
+                                                                      {"nmea_out", &s.links.nmea_out}};
+  const auto each_output = [&](const char* name, const char* type, const char* help, auto value) {
+    bool any = false;
+    for (const auto& [output, o] : outputs) {
+      if (o->state == "off") continue;
+      if (!any) w.family(name, type, help);
+      any = true;
+      w.sample(name, label("output", output), static_cast<double>(value(*o)));
+    }
+  };
+  each_output("output_clients", "gauge", "Clients connected to an output now.",
+              [](const bus::OutputHealth& o) { return o.clients; });
+  each_output("output_messages_total", "counter", "Objects or sentences an output queued to its clients.",
+              [](const bus::OutputHealth& o) { return o.messages_sent; });
+  each_output("output_dropped_total", "counter", "Output clients dropped for not reading.",
+              [](const bus::OutputHealth& o) { return o.drops; });
 }
 
 }  // namespace

@@ -79,6 +79,8 @@ std::vector<std::string> apply_reload(const config::DaemonConfig& next, config::
   if (!(next.bus == running.bus)) restart.push_back("[bus]");
   if (!(next.api == running.api)) restart.push_back("[api]");
   if (!(next.storage == running.storage)) restart.push_back("[storage]");
+  if (!(next.gpsd_out == running.gpsd_out)) restart.push_back("[gpsd_out]");
+  if (!(next.nmea_out == running.nmea_out)) restart.push_back("[nmea_out]");
   for (auto& r : restart) r += " changed: needs a restart to take effect";
   return restart;
 }

@@ -66,6 +66,13 @@ API (GET; api/README.md): /api/v1/position, /state, /health, /track?since=&until
 [api] max_stream_clients), /metrics (Prometheus text). A connection that has not sent its whole
 request within 2 s is closed; past 1024 open connections a new one is answered 503 at once.
 
+For other vehicle software (docs/integration.md; off unless enabled, live and with --pace):
+  [gpsd_out] the gpsd protocol (default 127.0.0.1:2948): gpspipe -w 127.0.0.1:2948, cgps, Python's
+             gps module read TPV (status 6 GNSS-aided, 5 dead reckoning) and ATT each second
+  [nmea_out] NMEA 0183 over TCP (default 127.0.0.1:10110; OpenCPN, Signal K): talker IN, GGA, RMC,
+             HDT, VTG, GST, ZDA each second
+/api/v1/health `links.gpsd_out`, `links.nmea_out`: state, port, clients, messages sent, drops.
+
 Signals: SIGTERM/SIGINT stop gracefully; SIGHUP reads the configuration again and applies what can
 change while running ([log] level, [receiver] aiding, [record] dir; the recording's files are
 reopened, for logrotate); other changes are logged as needing a restart.

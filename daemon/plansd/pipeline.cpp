@@ -80,9 +80,35 @@ void Pipeline::start_api() {
             std::to_string(server_->port()) + ")");
 }
 
+void Pipeline::start_outputs() {
+  const auto listen = [](const config::ListenAddress& a, int max_clients) {
+    outputs::ListenConfig l;
+    l.host = a.host;
+    l.port = a.port;
+    l.max_clients = max_clients;
+    return l;
+  };
+  if (config_.gpsd_out.enabled) {
+    gpsd_out_ = std::make_unique<outputs::GpsdServer>(listen(config_.gpsd_out.listen, config_.gpsd_out.max_clients),
+                                                      publisher_, PLANS_VERSION, "plansd " PLANS_VERSION);
+    gpsd_out_->start();
+    log_.info("gpsd protocol listening on " + config::format_listen_address(config_.gpsd_out.listen) + " (port " +
+              std::to_string(gpsd_out_->port()) + ")");
+  }
+  if (config_.nmea_out.enabled) {
+    nmea_out_ = std::make_unique<outputs::NmeaServer>(listen(config_.nmea_out.listen, config_.nmea_out.max_clients),
+                                                      publisher_);
+    nmea_out_->start();
+    log_.info("NMEA 0183 out listening on " + config::format_listen_address(config_.nmea_out.listen) + " (port " +
+              std::to_string(nmea_out_->port()) + ")");
+  }
+}
+
 bus::External Pipeline::external(const bus::Snapshot* latest) {
   auto [health, problems, state] = storage_.health(log_);
   bus::External e{health, std::move(problems), std::move(state), {}, std::nullopt};
+  if (gpsd_out_) e.links.gpsd_out = gpsd_out_->health();
+  if (nmea_out_) e.links.nmea_out = nmea_out_->health();
   for (auto& s : sources_) s->tick(latest, running_, e);
   return e;
 }
@@ -91,6 +117,7 @@ int Pipeline::run(const sigset_t& signals, daemon::Notifier& notifier) {
   storage_.restart(options_.started);
   filter_.start();
   for (auto& s : sources_) s->start();
+  start_outputs();
   start_api();
 
   notifier.ready("started");
@@ -137,6 +164,8 @@ int Pipeline::run(const sigset_t& signals, daemon::Notifier& notifier) {
   notifier.stopping();
   storage_.restart(stop_reason);
   if (server_) server_->stop();
+  if (gpsd_out_) gpsd_out_->stop();
+  if (nmea_out_) nmea_out_->stop();
   for (auto& s : sources_) s->stop();
   filter_.stop();  // its final state goes to storage
   if (!storage_.flush()) log_.warning("storage: not everything could be written before the stop");

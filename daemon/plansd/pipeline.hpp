@@ -24,6 +24,8 @@
 #include "daemon/plansd/operator.hpp"
 #include "daemon/plansd/persistence.hpp"
 #include "daemon/plansd/setup.hpp"
+#include "outputs/gpsd_server.hpp"
+#include "outputs/nmea_server.hpp"
 
 namespace plans::plansd {
 
@@ -80,6 +82,7 @@ class Pipeline {
 
  private:
   void start_api();
+  void start_outputs();
   bus::External external(const bus::Snapshot* latest);
 
   config::DaemonConfig config_;
@@ -96,6 +99,9 @@ class Pipeline {
   std::vector<std::unique_ptr<Source>> sources_;
   OperatorContext operator_context_;
   std::unique_ptr<api::ApiServer> server_;
+  // For other vehicle software ([gpsd_out], [nmea_out]): each on its own thread, reading the snapshot.
+  std::unique_ptr<outputs::GpsdServer> gpsd_out_;
+  std::unique_ptr<outputs::NmeaServer> nmea_out_;
 };
 
 // The status line for systemd and the log: health, position, heading, speed, σ.
