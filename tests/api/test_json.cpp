@@ -205,6 +205,23 @@ TEST(HealthJson, TheLinksCountersAreShown) {
   EXPECT_EQ(j["links"]["receiver"]["write_drops"], 0);
 }
 
+TEST(HealthJson, TheOutputsForOtherVehicleSoftwareAreLinksToo) {
+  auto s = sample_snapshot(65.0, 25.0);
+  s.links.gpsd_out.state = "listening";
+  s.links.gpsd_out.port = 2948;
+  s.links.gpsd_out.clients = 3;
+  s.links.gpsd_out.connections = 5;
+  s.links.gpsd_out.messages_sent = 1234;
+  s.links.gpsd_out.drops = 1;
+  s.links.gpsd_out.refused = 2;
+  const auto j = health_json(s);
+  EXPECT_EQ(j["links"]["gpsd_out"], (Json{{"state", "listening"}, {"port", 2948}, {"clients", 3}, {"connections", 5},
+                                          {"messages_sent", 1234}, {"drops", 1}, {"refused", 2}}));
+  EXPECT_EQ(j["links"]["nmea_out"]["state"], "off");  // not enabled
+  EXPECT_EQ(j["links"]["nmea_out"]["port"], 0);
+  EXPECT_TRUE(j["links"].contains("can") && j["links"].contains("receiver")) << "the existing shape is kept";
+}
+
 TEST(HealthJson, APacedReplaysRefusalsByFileAndReasonAndOnlyThen) {
   auto s = sample_snapshot(65.0, 25.0);
   EXPECT_FALSE(health_json(s).contains("replay")) << "live: no replay object";

@@ -1,7 +1,7 @@
 // plansd's outputs for other vehicle software, read by the real peer programs: the gpsd protocol
 // server ([gpsd_out]) by gpsd's own gpspipe and by Python's gps module (Debian python3-gps), NMEA 0183
 // over TCP ([nmea_out]) decoded by gpsd's gpsdecode; each compared with /api/v1/position. A paced
-// replay (--pace, --hold) runs the outputs as live does. Also: a client that stops reading is
+// replay (--pace, --hold) runs the outputs as live does; cgps in tmux shows the position. Also: a client that stops reading is
 // dropped while another keeps receiving, and a client sending binary junk stops nothing.
 #include <atomic>
 #include <cmath>
@@ -61,6 +61,7 @@ TEST(PlansdOutputs, GpspipeAndPythonGpsReadTheApisPositionFromTheGpsdServer) {
   const Session s("outputs-gpsd");
   Plansd d(PLANSD, s.args({"--pace", "30", "--hold"}));
   ASSERT_TRUE(d.wait_for("gpsd protocol listening on")) << d.log();
+  ASSERT_TRUE(wait_json(s.api, "/api/v1/position", [](const nlohmann::json&) { return true; }, 30s)) << d.log();
 
   // gpsd's own client, while the replay runs: VERSION, then the watch's DEVICES and WATCH, TPV, ATT.
   const auto pipe = run({"timeout", "20", "gpspipe", "-w", "-n", "10", "127.0.0.1:" + std::to_string(s.gpsd)});
@@ -113,6 +114,9 @@ for _ in range(50):
   EXPECT_GE(link["connections"].get<int>(), 2);
   EXPECT_GE(link["messages_sent"].get<int>(), 10);
   EXPECT_EQ(link["drops"], 0);
+  const auto metrics = run({"curl", "-s", "http://127.0.0.1:" + std::to_string(s.api) + "/metrics"});
+  EXPECT_NE(metrics.output.find("plans_output_clients{output=\"gpsd_out\"}"), std::string::npos) << metrics.output;
+  EXPECT_NE(metrics.output.find("plans_output_messages_total{output=\"nmea_out\"}"), std::string::npos);
   EXPECT_EQ(d.stop(), 0) << d.log();
 }
 
@@ -227,6 +231,38 @@ TEST(PlansdOutputs, AClientThatStopsReadingIsDroppedAndJunkStopsNothing) {
   EXPECT_NE(hello->find("\"class\":\"VERSION\""), std::string::npos);
   const auto health = get_json(s.api, "/api/v1/health");
   EXPECT_EQ((*health)["links"]["gpsd_out"]["drops"], 1);
+  EXPECT_EQ(d.stop(), 0) << d.log();
+}
+
+// cgps (Debian gpsd-tools), the curses client, in a detached tmux of its own (a private socket):
+// its screen shows the held position of /api/v1/position and a dead-reckoning status.
+TEST(PlansdOutputs, CgpsInTmuxShowsTheApisPosition) {
+  if (!have("cgps") || !have("tmux")) GTEST_SKIP() << "needs gpsd-tools (cgps) and tmux (scripts/setup)";
+  const Session s("outputs-cgps");
+  Plansd d(PLANSD, s.args({"--pace", "90", "--hold"}));
+  ASSERT_TRUE(wait_json(s.api, "/api/v1/health", finished, 60s)) << d.log();
+  std::this_thread::sleep_for(1s);  // the held state, published again with the health
+  const auto position = get_json(s.api, "/api/v1/position");
+  ASSERT_TRUE(position) << d.log();
+  const std::string socket = "plans-cgps-" + std::to_string(::getpid());
+  const auto started = run({"tmux", "-L", socket, "new-session", "-d", "-s", "cgps", "-x", "100", "-y", "30",
+                            "cgps 127.0.0.1:" + std::to_string(s.gpsd) + "; sleep 30"});
+  ASSERT_EQ(started.status, 0) << started.output;
+  const double lat = (*position)["lat_deg"].get<double>(), lon = (*position)["lon_deg"].get<double>();
+  char want_lat[64], want_lon[64];
+  std::snprintf(want_lat, sizeof want_lat, "%.8f %c", std::abs(lat), lat < 0 ? 'S' : 'N');
+  std::snprintf(want_lon, sizeof want_lon, "%.8f %c", std::abs(lon), lon < 0 ? 'W' : 'E');
+  std::string screen;
+  for (int i = 0; i < 50; ++i) {
+    std::this_thread::sleep_for(200ms);
+    screen = run({"tmux", "-L", socket, "capture-pane", "-p", "-t", "cgps"}).output;
+    if (screen.find(want_lat) != std::string::npos && screen.find("FIX") != std::string::npos) break;
+  }
+  run({"tmux", "-L", socket, "kill-server"});
+  EXPECT_NE(screen.find(want_lat), std::string::npos) << want_lat << " not on\n" << screen;
+  EXPECT_NE(screen.find(want_lon), std::string::npos) << want_lon << " not on\n" << screen;
+  EXPECT_TRUE(screen.find("3D GNSSDR FIX") != std::string::npos || screen.find("3D DR FIX") != std::string::npos)
+      << screen;
   EXPECT_EQ(d.stop(), 0) << d.log();
 }
 
