@@ -167,8 +167,8 @@ void TcpFanout::accept_clients() {
     const int fd = ::accept4(listen_fd_, nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC);
     if (fd < 0) return;  // EAGAIN: no more; anything else: try again next round
     if (static_cast<int>(clients_.size()) >= limits_.max_clients) {
+      ++refused_;  // counted before the client can see the close
       ::close(fd);
-      ++refused_;
       continue;
     }
     const int one = 1;

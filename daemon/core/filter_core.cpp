@@ -436,13 +436,6 @@ void FilterCore::emit_state() {
   }
 }
 
-void FilterCore::set_external(bus::External e) {
-  external_ = std::move(e);
-  const bool standing = now_ && external_now_ && *now_ == *external_now_;
-  external_now_ = now_;
-  if (standing && on_snapshot_ && last_publish_s_ > -1e17) on_snapshot_(snapshot());
-}
-
 void FilterCore::emit(bus::BusTime t) {
   const double ts = bus::seconds(t);
   if (on_state_ && nav_ && ts - last_state_s_ >= config_.state_interval_s) {

@@ -142,10 +142,8 @@ class FilterCore {
   void set_step_sink(StepSink sink) { on_step_ = std::move(sink); }
   // The state now, to the sink, and the smoother's open interval closed (at shutdown).
   void emit_state();
-  // Health from outside the filter (storage's, and the links' counters for the snapshot). When the
-  // filter's clock has not moved since the last call (a held replay: nothing else would publish),
-  // the snapshot is published again with it, so /health's links and problems stay current.
-  void set_external(bus::External e);
+  // Health from outside the filter (storage's, and the links' counters for the snapshot).
+  void set_external(bus::External e) { external_ = std::move(e); }
   // Live only: UTC = bus time + offset until the receiver gives UTC (the system clock's idea).
   void set_utc_fallback(std::chrono::microseconds utc_minus_bus) { utc_fallback_ = utc_minus_bus; }
   void clear_utc_fallback() { utc_fallback_.reset(); }
@@ -241,7 +239,6 @@ class FilterCore {
   std::optional<bus::BusTime> attitude_time_;
   std::optional<bus::BusTime> last_fix_;
   std::optional<bus::BusTime> last_gnss_fix_;  // accepted, or the one that started the filter
-  std::optional<bus::BusTime> external_now_;   // now_ at the last set_external
   long fixes_seen_ = 0;
   // The operator's modes, kept until the filter starts; and the last gyro reading before it, which a
   // start heading is relative to (the DR heading is the gyro's plus the adjustment).

@@ -79,9 +79,13 @@ TEST(PlansdOutputs, GpspipeAndPythonGpsReadTheApisPositionFromTheGpsdServer) {
   }
 
   // The held final state: the TPV Python's gps module reads is /api/v1/position.
+  // /health counts the client (while the replay runs: a held replay's snapshot, links included,
+  // stands still with its clock).
+  ASSERT_TRUE(wait_json(s.api, "/api/v1/health", [](const nlohmann::json& h) {
+    return h["links"]["gpsd_out"]["connections"].get<int>() >= 1 && h["links"]["gpsd_out"]["messages_sent"].get<int>() >= 10;
+  }, 10s)) << d.log();
+  // The held final state.
   ASSERT_TRUE(wait_json(s.api, "/api/v1/health", finished, 60s)) << d.log();
-  // The held state is published again with the health a moment after the end; from then on it stands.
-  std::this_thread::sleep_for(1s);
   const auto position = get_json(s.api, "/api/v1/position");
   ASSERT_TRUE(position) << d.log();
   const auto script = s.dir / "read_tpv.py";
@@ -111,8 +115,6 @@ for _ in range(50):
   const auto& link = (*health)["links"]["gpsd_out"];
   EXPECT_EQ(link["state"], "listening");
   EXPECT_EQ(link["port"], s.gpsd);
-  EXPECT_GE(link["connections"].get<int>(), 2);
-  EXPECT_GE(link["messages_sent"].get<int>(), 10);
   EXPECT_EQ(link["drops"], 0);
   const auto metrics = run({"curl", "-s", "http://127.0.0.1:" + std::to_string(s.api) + "/metrics"});
   EXPECT_NE(metrics.output.find("plans_output_clients{output=\"gpsd_out\"}"), std::string::npos) << metrics.output;
@@ -241,7 +243,6 @@ TEST(PlansdOutputs, CgpsInTmuxShowsTheApisPosition) {
   const Session s("outputs-cgps");
   Plansd d(PLANSD, s.args({"--pace", "90", "--hold"}));
   ASSERT_TRUE(wait_json(s.api, "/api/v1/health", finished, 60s)) << d.log();
-  std::this_thread::sleep_for(1s);  // the held state, published again with the health
   const auto position = get_json(s.api, "/api/v1/position");
   ASSERT_TRUE(position) << d.log();
   const std::string socket = "plans-cgps-" + std::to_string(::getpid());
