@@ -1,5 +1,8 @@
 // The track exports' formatting: GeoJSON (RFC 7946) and GPX 1.1 text from track points, and the
 // reading of every page between since and until with its bound.
+// GCC 12 warns falsely inside std::regex's std::function under -fsanitize (-Wmaybe-uninitialized in
+// bits/std_function.h, GCC bug 105562), which -Werror would make an error in the sanitizer build.
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include "api/export.hpp"
 
 #include <gtest/gtest.h>

@@ -2,6 +2,9 @@
 // a route, /steer and its advance on arrival (an event, stored and streamed), everything kept over a
 // restart, GPX out (read by ogrinfo and gpsbabel) and back in, bad inputs named, 401/403, and
 // SIGKILL in the middle of waypoint writes.
+// GCC 12 warns falsely inside std::regex's std::function under -fsanitize (-Wmaybe-uninitialized in
+// bits/std_function.h, GCC bug 105562), which -Werror would make an error in the sanitizer build.
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <cmath>
 #include <cstring>
 #include <regex>
