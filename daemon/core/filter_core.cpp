@@ -396,6 +396,16 @@ bus::Health FilterCore::assess(std::vector<std::string>& problems) const {
   return h;
 }
 
+std::shared_ptr<const bus::Snapshot> FilterCore::with_external(const bus::Snapshot& last) const {
+  auto s = std::make_shared<bus::Snapshot>(last);
+  s->storage = external_.storage;
+  s->links = external_.links;
+  s->replay = external_.replay;
+  s->problems.clear();
+  s->health = assess(s->problems);
+  return s;
+}
+
 std::shared_ptr<const bus::Snapshot> FilterCore::snapshot() const {
   auto s = std::make_shared<bus::Snapshot>();
   s->bus_time_s = now_ ? bus::seconds(*now_) : 0.0;

@@ -148,6 +148,10 @@ class FilterCore {
   void emit_state();
   // Health from outside the filter (storage's, and the links' counters for the snapshot).
   void set_external(bus::External e) { external_ = std::move(e); }
+  // `last` (the snapshot last published) with what set_external gave brought in (storage, links, a
+  // paced replay's counts) and its health assessed again; its solution as it was. For when the
+  // filter's clock stands still (a held replay) and nothing else would publish the change.
+  std::shared_ptr<const bus::Snapshot> with_external(const bus::Snapshot& last) const;
   // Live only: UTC = bus time + offset until the receiver gives UTC (the system clock's idea).
   void set_utc_fallback(std::chrono::microseconds utc_minus_bus) { utc_fallback_ = utc_minus_bus; }
   void clear_utc_fallback() { utc_fallback_.reset(); }

@@ -89,13 +89,16 @@ void FilterThread::run(std::stop_token stop) {
   bool open = true;
   while (open && !stop.stop_requested()) {
     open = queue_.pop_all(in, std::chrono::milliseconds(50));
+    bool external_changed = false;
     {
       std::lock_guard lock(external_mutex_);
       if (external_) {
         core_.set_external(std::move(*external_));
         external_.reset();
+        external_changed = true;
       }
     }
+    const auto published = publisher_.latest();
     for (auto& m : in) reorder_.add(std::move(m));
     in.clear();
     reorder_.release(due);
@@ -107,6 +110,11 @@ void FilterThread::run(std::stop_token stop) {
     deliver();
     run_calls(false);
     core_.advance(horizon);
+    // Nothing published this round (the clock stands still: a held replay, or a round between two
+    // measurements): the daemon's view still reaches /health (the replay's end, links, storage).
+    if (external_changed && published && publisher_.latest() == published) {
+      publisher_.publish(core_.with_external(*published));
+    }
   }
   reorder_.flush(due);
   deliver();

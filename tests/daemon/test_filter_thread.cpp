@@ -94,6 +94,37 @@ TEST(FilterThread, AnInjectedClockDrivesTheReorderWindowAndTheAdvance) {
   ft.stop();
 }
 
+// A clock that stands still (a held replay): what the daemon sees from outside (here the replay's
+// end) still reaches the published snapshot, its solution as it was.
+TEST(FilterThread, WhileTheClockStandsStillTheDaemonsViewIsStillPublished) {
+  bus::SnapshotPublisher pub;
+  FilterThread ft(started(), nullptr, nullptr, 64, std::chrono::milliseconds(0), pub);
+  const bus::BusTime t0(std::chrono::seconds(1733000000));
+  ft.set_clock([&] { return t0 + std::chrono::seconds(2); }, std::nullopt);
+  ft.start();
+  ft.queue().push({t0 + std::chrono::seconds(1), bus::OdometerSample{{1, 3, false, false}}});
+  for (int i = 0; i < 200 && (!pub.latest() || pub.latest()->sensors[static_cast<int>(bus::SensorId::odometer)].frames == 0); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  const auto before = pub.latest();
+  ASSERT_TRUE(before);
+  ASSERT_FALSE(before->replay);
+  bus::External e;
+  e.storage = "ok";
+  e.replay = bus::ReplayStatus{};
+  e.replay->finished = true;
+  ft.set_external(e);
+  for (int i = 0; i < 200 && !pub.latest()->replay; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  const auto after = pub.latest();
+  ASSERT_TRUE(after->replay);
+  EXPECT_TRUE(after->replay->finished);
+  EXPECT_EQ(after->storage, "ok");
+  EXPECT_DOUBLE_EQ(after->bus_time_s, before->bus_time_s);
+  EXPECT_EQ(after->solution.position.lat_rad, before->solution.position.lat_rad);
+  EXPECT_EQ(after->solution.position.lon_rad, before->solution.position.lon_rad);
+  ft.stop();
+}
+
 TEST(Logger, PrefixesTheSyslogPriorityAndFiltersByLevel) {
   std::ostringstream out;
   Logger log(out, Level::info);

@@ -79,8 +79,7 @@ TEST(PlansdOutputs, GpspipeAndPythonGpsReadTheApisPositionFromTheGpsdServer) {
   }
 
   // The held final state: the TPV Python's gps module reads is /api/v1/position.
-  // /health counts the client (while the replay runs: a held replay's snapshot, links included,
-  // stands still with its clock).
+  // /health counts the client.
   ASSERT_TRUE(wait_json(s.api, "/api/v1/health", [](const nlohmann::json& h) {
     return h["links"]["gpsd_out"]["connections"].get<int>() >= 1 && h["links"]["gpsd_out"]["messages_sent"].get<int>() >= 10;
   }, 10s)) << d.log();
