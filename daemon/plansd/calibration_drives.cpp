@@ -115,6 +115,13 @@ Json survey_json(const daemon::SurveyDriveResult& r) {
   return j;
 }
 
+// Stores a calibration (its row and its `calibration` event) and sends that same event on the live
+// stream: what /events keeps is what a stream client sees.
+void calibrated(OperatorContext& ctx, const storage::CalibrationRow& row, const std::string& detail) {
+  ctx.storage.calibrated(row, detail);
+  api::publish_event(ctx.stream, row.obtained, "calibration", "made: " + detail);
+}
+
 // The stored form and a line for the log and the event.
 ApiReply store_magnetic(OperatorContext& ctx, daemon::FilterCore& core, const daemon::MagneticDriveResult& r) {
   Json j = magnetic_json(r);
@@ -133,8 +140,7 @@ ApiReply store_magnetic(OperatorContext& ctx, daemon::FilterCore& core, const da
                 "%.2f deg), residual %.2f deg over %zu samples",
                 d.c0_rad / deg, d.a1_rad / deg, d.b1_rad / deg, d.a2_rad / deg, d.b2_rad / deg,
                 d.site_declination_rad / deg, r.fit.residual_rms_rad / deg, r.fit.sample_count);
-  ctx.storage.calibrated(row, what);
-  api::publish_event(ctx.stream, row.obtained, "calibration", std::string("made: ") + what);
+  calibrated(ctx, row, what);
   ctx.log.notice(std::string("calibration made and applied: ") + what);
   j["obtained"] = api::format_utc(row.obtained);
   return ApiReply(200, std::move(j));
@@ -154,11 +160,10 @@ ApiReply store_survey(OperatorContext& ctx, daemon::FilterCore& core, const daem
                 "(%+.3f deg)",
                 r.fit.surveyed_distance_m, r.new_metres_per_pulse, r.fit.correction->scale_ratio,
                 r.new_misalignment_rad / deg, r.fit.correction->misalignment_rad / deg);
-  ctx.storage.calibrated({storage::CalibrationKind::odometer_scale, {r.new_metres_per_pulse}, when, "survey drive"},
-                         std::string("odometer scale ") + what);
-  ctx.storage.calibrated({storage::CalibrationKind::gyro_misalignment, {r.new_misalignment_rad}, when, "survey drive"},
-                         std::string("gyro misalignment ") + what);
-  api::publish_event(ctx.stream, when, "calibration", std::string("made: odometer scale and gyro misalignment ") + what);
+  calibrated(ctx, {storage::CalibrationKind::odometer_scale, {r.new_metres_per_pulse}, when, "survey drive"},
+                 std::string("odometer scale ") + what);
+  calibrated(ctx, {storage::CalibrationKind::gyro_misalignment, {r.new_misalignment_rad}, when, "survey drive"},
+                 std::string("gyro misalignment ") + what);
   ctx.log.notice(std::string("calibration made and applied ") + what);
   j["obtained"] = api::format_utc(when);
   return ApiReply(200, std::move(j));
